@@ -1,0 +1,41 @@
+# Two commands do everything on a fresh machine with Python >= 3.11 and Rust:
+#   make demo   install into .venv and run the paper's scenario on bundled data
+#   make test   cargo test, clippy (warnings are errors), pytest
+PYTHON ?= python3
+VENV ?= .venv
+PY := $(VENV)/bin/python
+OUT ?= out/demo
+
+.PHONY: demo test install rust-test lint pytest bench clean
+
+$(PY):
+	$(PYTHON) -m venv $(VENV)
+	$(PY) -m pip install -q --upgrade pip "maturin>=1.16,<2"
+
+# maturin develop is incremental: it rebuilds the extension only when the Rust sources change,
+# and installs the package's dependencies and the named extras.
+install: $(PY)
+	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release -q --extras test
+
+demo: install
+	$(VENV)/bin/multigoal demo --out $(OUT)
+
+rust-test:
+	cargo test -q -p multigoal-core
+
+lint:
+	cargo clippy -q --workspace --all-targets -- -D warnings
+	@if cargo tree -p multigoal-core -e normal | grep -qE 'pyo3|numpy'; then \
+		echo "multigoal-core must not depend on pyo3 or numpy"; exit 1; fi
+
+pytest: install
+	$(PY) -m pytest -q
+
+test: rust-test lint pytest
+
+bench: install
+	$(PY) -m pip install -q -r benchmarks/requirements.txt
+	$(PY) benchmarks/run_all.py
+
+clean:
+	rm -rf $(VENV) target out

@@ -1,0 +1,295 @@
+//! The exact collision model shared by every planner.
+//!
+//! A point is free iff its distance to every obstacle square (and to the outside of the map) is
+//! at least the clearance `c`; a straight segment is free iff all of its points are. With
+//! `c = 0.5`, the paper's safety distance and the default, diagonal moves may not cut obstacle
+//! corners, which is the MovingAI no-corner-cutting rule.
+//!
+//! `c = 0` means "touching is allowed": a segment is free iff it stays inside the map, does not
+//! enter the open interior of any obstacle square and does not pass through a *pinch point*, the
+//! corner where two diagonally adjacent blocked squares meet while the other two cells there are
+//! free (such a corner is not a passage).
+
+use std::sync::Arc;
+
+use rayon::prelude::*;
+
+use crate::error::{PlanError, Result};
+use crate::geometry::{point_segment_distance, point_square_distance, segment_enters_square, segment_square_distance, EPS};
+use crate::grid::{Cell, OccupancyGrid, Point};
+
+/// The eight moves of the 8-connected grid, counter-clockwise from +x (in image axes,
+/// +y points down). Index `k` is bit `k` of the move masks.
+pub const DIRECTIONS: [(i64, i64); 8] = [(1, 0), (1, 1), (0, 1), (-1, 1), (-1, 0), (-1, -1), (0, -1), (1, -1)];
+
+/// A grid together with a clearance, with the free cells and free unit moves precomputed.
+#[derive(Debug, Clone)]
+pub struct CollisionModel {
+    grid: Arc<OccupancyGrid>,
+    clearance: f64,
+    cell_free: Vec<bool>,
+    moves: Vec<u8>,
+}
+
+impl CollisionModel {
+    /// Builds the model; precomputation is parallel over rows.
+    ///
+    /// # Errors
+    /// [`PlanError::InvalidParameter`] if the clearance is negative, not finite, or larger
+    /// than the map.
+    pub fn new(grid: Arc<OccupancyGrid>, clearance: f64) -> Result<Self> {
+        let limit = grid.width().max(grid.height()) as f64;
+        if !clearance.is_finite() || clearance < 0.0 || clearance > limit {
+            return Err(PlanError::InvalidParameter {
+                name: "clearance",
+                message: format!("{clearance} (must be a finite number of cells from 0 to {limit})"),
+            });
+        }
+        let cells = grid.cell_count();
+        let mut model = Self { grid, clearance, cell_free: Vec::new(), moves: Vec::new() };
+        model.cell_free = (0..cells).into_par_iter().map(|i| model.is_free_point(model.grid.cell(i).centre())).collect();
+        model.moves = (0..cells).into_par_iter().map(|i| model.move_mask(i)).collect();
+        Ok(model)
+    }
+
+    fn move_mask(&self, index: usize) -> u8 {
+        if !self.cell_free[index] {
+            return 0;
+        }
+        let cell = self.grid.cell(index);
+        let mut mask = 0u8;
+        for (k, (dx, dy)) in DIRECTIONS.iter().enumerate() {
+            let next = Cell::new(cell.x + dx, cell.y + dy);
+            if self.is_free_cell(next) && self.is_free_segment(cell.centre(), next.centre()) {
+                mask |= 1 << k;
+            }
+        }
+        mask
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &OccupancyGrid {
+        &self.grid
+    }
+
+    /// The shared grid handle.
+    pub fn grid_arc(&self) -> &Arc<OccupancyGrid> {
+        &self.grid
+    }
+
+    /// The clearance in cells.
+    pub fn clearance(&self) -> f64 {
+        self.clearance
+    }
+
+    /// Whether the centre of `cell` is a free point (false off the map).
+    pub fn is_free_cell(&self, cell: Cell) -> bool {
+        self.grid.contains(cell.x, cell.y) && self.cell_free[self.grid.index(cell)]
+    }
+
+    /// Whether the unit move in direction `k` of [`DIRECTIONS`] from the cell with row-major
+    /// `index` is a free segment between free cells.
+    pub fn can_move(&self, index: usize, k: usize) -> bool {
+        self.moves[index] & (1 << k) != 0
+    }
+
+    /// Bit mask of the free moves from a cell (bit `k` = [`DIRECTIONS`]`[k]`).
+    pub fn move_mask_of(&self, index: usize) -> u8 {
+        self.moves[index]
+    }
+
+    /// Whether the point is free.
+    pub fn is_free_point(&self, p: Point) -> bool {
+        self.is_free_segment(p, p)
+    }
+
+    /// Whether every point of the straight segment `a`-`b` is free (exact geometry).
+    pub fn is_free_segment(&self, a: Point, b: Point) -> bool {
+        if !a.x.is_finite() || !a.y.is_finite() || !b.x.is_finite() || !b.y.is_finite() {
+            return false;
+        }
+        if !self.inside_border(a) || !self.inside_border(b) {
+            return false;
+        }
+        let c = self.clearance;
+        let mut free = true;
+        for_each_candidate(&self.grid, a, b, c + 0.5, |x, y| {
+            if free && self.grid.is_blocked(x, y) {
+                let centre = Point::new(x as f64, y as f64);
+                free = if c == 0.0 {
+                    !segment_enters_square(a, b, centre) && !self.touches_pinch(a, b, x, y)
+                } else {
+                    segment_square_distance(a, b, centre) >= c - EPS
+                };
+            }
+        });
+        free
+    }
+
+    /// The outside of the map is an obstacle; it is convex's complement, so the distance of a
+    /// segment to it is the smaller endpoint distance.
+    fn inside_border(&self, p: Point) -> bool {
+        let (w, h) = (self.grid.width() as f64, self.grid.height() as f64);
+        let margin = (p.x + 0.5).min(w - 0.5 - p.x).min(p.y + 0.5).min(h - 0.5 - p.y);
+        margin >= self.clearance - EPS
+    }
+
+    /// Whether the segment contains a pinch corner of blocked cell `(x, y)`.
+    fn touches_pinch(&self, a: Point, b: Point, x: i64, y: i64) -> bool {
+        let g = &self.grid;
+        for (dx, dy) in [(1, 1), (1, -1), (-1, 1), (-1, -1)] {
+            let pinch = g.is_blocked(x + dx, y + dy)
+                && g.contains(x + dx, y)
+                && !g.is_blocked(x + dx, y)
+                && g.contains(x, y + dy)
+                && !g.is_blocked(x, y + dy);
+            if pinch {
+                let corner = Point::new(x as f64 + 0.5 * dx as f64, y as f64 + 0.5 * dy as f64);
+                if point_segment_distance(corner, a, b) < EPS {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
+    /// Exact distance from a point to the nearest obstacle square or the map border, searching
+    /// squares up to `max_reach` away (returns `max_reach` if none is nearer).
+    pub fn point_distance(&self, p: Point, max_reach: f64) -> f64 {
+        let (w, h) = (self.grid.width() as f64, self.grid.height() as f64);
+        let mut best = (p.x + 0.5).min(w - 0.5 - p.x).min(p.y + 0.5).min(h - 0.5 - p.y).max(0.0).min(max_reach);
+        for_each_candidate(&self.grid, p, p, max_reach + 0.5, |x, y| {
+            if self.grid.is_blocked(x, y) {
+                best = best.min(point_square_distance(p, Point::new(x as f64, y as f64)));
+            }
+        });
+        best
+    }
+}
+
+/// Calls `f(x, y)` for every on-map cell whose centre is within Chebyshev distance `reach` of
+/// some point of segment `a`-`b`: a superset of the cells whose square can be within
+/// `reach - 0.5` of the segment. Column sweep: O(length x reach) cells, not the bounding box.
+pub fn for_each_candidate(grid: &OccupancyGrid, a: Point, b: Point, reach: f64, mut f: impl FnMut(i64, i64)) {
+    let (w, h) = (grid.width() as i64, grid.height() as i64);
+    let r = reach + EPS;
+    let x_lo = ((a.x.min(b.x) - r).ceil() as i64).max(0);
+    let x_hi = ((a.x.max(b.x) + r).floor() as i64).min(w - 1);
+    let dx = b.x - a.x;
+    for x in x_lo..=x_hi {
+        let (mut y0, mut y1) = if dx == 0.0 {
+            (a.y, b.y)
+        } else {
+            let mut t0 = ((x as f64 - r - a.x) / dx).clamp(0.0, 1.0);
+            let mut t1 = ((x as f64 + r - a.x) / dx).clamp(0.0, 1.0);
+            if t0 > t1 {
+                std::mem::swap(&mut t0, &mut t1);
+            }
+            (a.y + t0 * (b.y - a.y), a.y + t1 * (b.y - a.y))
+        };
+        if y0 > y1 {
+            std::mem::swap(&mut y0, &mut y1);
+        }
+        let y_lo = ((y0 - r).ceil() as i64).max(0);
+        let y_hi = ((y1 + r).floor() as i64).min(h - 1);
+        for y in y_lo..=y_hi {
+            f(x, y);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// Brute force over every blocked cell of the map, with its own border rule.
+    fn brute_force_free(grid: &OccupancyGrid, c: f64, a: Point, b: Point) -> bool {
+        let (w, h) = (grid.width() as f64, grid.height() as f64);
+        for p in [a, b] {
+            if p.x < c - 0.5 - EPS || p.y < c - 0.5 - EPS || p.x > w - 0.5 - c + EPS || p.y > h - 0.5 - c + EPS {
+                return false;
+            }
+        }
+        let model = CollisionModel { grid: Arc::new(grid.clone()), clearance: c, cell_free: vec![], moves: vec![] };
+        for i in 0..grid.cell_count() {
+            let cell = grid.cell(i);
+            if !grid.is_blocked(cell.x, cell.y) {
+                continue;
+            }
+            let centre = cell.centre();
+            let hit = if c == 0.0 {
+                segment_enters_square(a, b, centre) || model.touches_pinch(a, b, cell.x, cell.y)
+            } else {
+                segment_square_distance(a, b, centre) < c - EPS
+            };
+            if hit {
+                return false;
+            }
+        }
+        true
+    }
+
+    fn arb_case() -> impl Strategy<Value = (OccupancyGrid, f64, Point, Point)> {
+        (2usize..12, 2usize..12).prop_flat_map(|(w, h)| {
+            (
+                proptest::collection::vec(proptest::bool::weighted(0.25), w * h),
+                prop_oneof![Just(0.0), Just(0.5), 0.0f64..1.6],
+                (-1.0f64..w as f64, -1.0f64..h as f64, -1.0f64..w as f64, -1.0f64..h as f64),
+            )
+                .prop_map(move |(cells, c, (ax, ay, bx, by))| {
+                    let grid = OccupancyGrid::new(w, h, cells, 1000).unwrap();
+                    (grid, c, Point::new(ax, ay), Point::new(bx, by))
+                })
+        })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(3000))]
+        #[test]
+        fn accelerated_check_equals_brute_force((grid, c, a, b) in arb_case()) {
+            let model = CollisionModel::new(Arc::new(grid.clone()), c).unwrap();
+            prop_assert_eq!(model.is_free_segment(a, b), brute_force_free(&grid, c, a, b));
+        }
+
+        #[test]
+        fn grid_moves_equal_brute_force((grid, c, _a, _b) in arb_case()) {
+            let model = CollisionModel::new(Arc::new(grid.clone()), c).unwrap();
+            for i in 0..grid.cell_count() {
+                let cell = grid.cell(i);
+                for (k, (dx, dy)) in DIRECTIONS.iter().enumerate() {
+                    let next = Cell::new(cell.x + dx, cell.y + dy);
+                    let expect = brute_force_free(&grid, c, cell.centre(), cell.centre())
+                        && brute_force_free(&grid, c, next.centre(), next.centre())
+                        && brute_force_free(&grid, c, cell.centre(), next.centre());
+                    prop_assert_eq!(model.can_move(i, k), expect);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn half_cell_clearance_forbids_corner_cutting() {
+        let grid = OccupancyGrid::from_rows(&["..", "@."]).unwrap();
+        let model = CollisionModel::new(Arc::new(grid.clone()), 0.5).unwrap();
+        assert!(!model.is_free_segment(Point::new(0.0, 0.0), Point::new(1.0, 1.0)));
+        assert!(model.is_free_segment(Point::new(0.0, 0.0), Point::new(1.0, 0.0)));
+        let touching = CollisionModel::new(Arc::new(grid.clone()), 0.0).unwrap();
+        assert!(touching.is_free_segment(Point::new(0.0, 0.0), Point::new(1.0, 1.0)));
+    }
+
+    #[test]
+    fn pinch_points_are_not_passages_at_zero_clearance() {
+        let grid = OccupancyGrid::from_rows(&[".@", "@."]).unwrap();
+        let model = CollisionModel::new(Arc::new(grid.clone()), 0.0).unwrap();
+        assert!(!model.is_free_segment(Point::new(0.0, 0.0), Point::new(1.0, 1.0)));
+    }
+
+    #[test]
+    fn bad_clearance_is_rejected() {
+        let grid = OccupancyGrid::from_rows(&["..", ".."]).unwrap();
+        for c in [-0.1, f64::NAN, f64::INFINITY, 100.0] {
+            assert!(CollisionModel::new(Arc::new(grid.clone()), c).is_err());
+        }
+    }
+}

@@ -1,0 +1,132 @@
+//! Typed errors of the core. Every input a user can get wrong maps to one variant that names
+//! the offending value; "no path" and "time budget hit" are statuses, never errors.
+
+use crate::grid::Cell;
+
+/// Why a goal (or another point given by the caller) is not acceptable.
+#[derive(Debug, Clone, PartialEq)]
+pub enum PointProblem {
+    /// The cell lies outside the map.
+    OffMap {
+        /// Map width in cells.
+        width: usize,
+        /// Map height in cells.
+        height: usize,
+    },
+    /// The cell is an obstacle.
+    InObstacle,
+    /// The cell is free but closer than the clearance to an obstacle square or the map border.
+    TooClose {
+        /// The clearance in cells.
+        clearance: f64,
+    },
+    /// The same cell was given earlier.
+    Duplicate {
+        /// Index of the earlier goal.
+        first: usize,
+    },
+    /// The cell cannot be reached from the listed goals.
+    Unreachable {
+        /// Indices of goals it cannot reach (the largest mutually reachable group).
+        from: Vec<usize>,
+    },
+}
+
+impl std::fmt::Display for PointProblem {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::OffMap { width, height } => {
+                write!(f, "is off the map (valid x 0..{}, y 0..{})", width - 1, height - 1)
+            }
+            Self::InObstacle => write!(f, "is inside an obstacle"),
+            Self::TooClose { clearance } => write!(
+                f,
+                "is closer than the clearance {clearance} to an obstacle or the map border"
+            ),
+            Self::Duplicate { first } => write!(f, "duplicates goal {first}"),
+            Self::Unreachable { from } => {
+                let list: Vec<String> = from.iter().take(8).map(ToString::to_string).collect();
+                let more = if from.len() > 8 { ", ..." } else { "" };
+                write!(f, "cannot be reached from goal(s) {}{more}", list.join(", "))
+            }
+        }
+    }
+}
+
+/// Errors of the core.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// The map has no cells.
+    #[error("map is empty ({width}x{height})")]
+    EmptyMap {
+        /// Width in cells.
+        width: usize,
+        /// Height in cells.
+        height: usize,
+    },
+    /// The map has more cells than the caller allowed.
+    #[error("map of {width}x{height} cells exceeds the limit of {limit} cells (raise max_cells to allow it)")]
+    MapTooLarge {
+        /// Width in cells.
+        width: usize,
+        /// Height in cells.
+        height: usize,
+        /// The limit that was exceeded.
+        limit: usize,
+    },
+    /// The cell array does not match width x height.
+    #[error("cell array has {actual} entries, expected {expected} (width x height)")]
+    ShapeMismatch {
+        /// Entries expected.
+        expected: usize,
+        /// Entries given.
+        actual: usize,
+    },
+    /// A numeric parameter is out of its range.
+    #[error("invalid {name}: {message}")]
+    InvalidParameter {
+        /// Parameter name as the user spells it.
+        name: &'static str,
+        /// What is wrong with it.
+        message: String,
+    },
+    /// A goal is not acceptable.
+    #[error("goal {index} at ({}, {}) {problem}", cell.x, cell.y)]
+    InvalidGoal {
+        /// Index of the goal in the input list (0-based).
+        index: usize,
+        /// The goal cell.
+        cell: Cell,
+        /// What is wrong with it.
+        problem: PointProblem,
+    },
+    /// Fewer goals than a tour needs.
+    #[error("need at least {needed} goals, got {count}")]
+    TooFewGoals {
+        /// Goals given.
+        count: usize,
+        /// Goals needed.
+        needed: usize,
+    },
+    /// A start or end point of a single query is not acceptable.
+    #[error("{role} point ({}, {}) {problem}", cell.x, cell.y)]
+    InvalidPoint {
+        /// `start` or `goal`.
+        role: &'static str,
+        /// The cell.
+        cell: Cell,
+        /// What is wrong with it.
+        problem: PointProblem,
+    },
+    /// More random goals were asked for than there are free cells to hold them.
+    #[error("cannot place {requested} distinct goals: the largest connected free region has {available} cells")]
+    NotEnoughFreeCells {
+        /// Goals asked for.
+        requested: usize,
+        /// Free cells in the largest connected region.
+        available: usize,
+    },
+}
+
+/// Result type of the core.
+pub type Result<T> = std::result::Result<T, PlanError>;

@@ -1,0 +1,27 @@
+//! # multigoal-core
+//!
+//! Multi-goal path planning on 2D occupancy grids: find a short collision-free closed tour
+//! through a set of goal cells.
+//!
+//! * [`grid`]: the occupancy grid and the coordinate convention (x = column, y = row).
+//! * [`geometry`], [`collision`]: the exact collision model with a clearance.
+//! * [`search`]: A*, Dijkstra distance fields, connected components.
+//! * [`goals`]: goal validation and seeded random goals.
+//! * [`tour`]: goal ordering.
+//! * [`pipeline`]: the multi-goal planner; [`solution`]: what it returns.
+//! * [`verify`]: the independent plan checker.
+#![deny(missing_docs)]
+
+pub mod collision;
+pub mod error;
+pub mod geometry;
+pub mod goals;
+pub mod grid;
+pub mod pipeline;
+pub mod search;
+pub mod solution;
+pub mod tour;
+pub mod verify;
+
+pub use error::{PlanError, PointProblem, Result};
+pub use grid::{Cell, OccupancyGrid, Point};

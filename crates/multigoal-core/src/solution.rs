@@ -1,0 +1,130 @@
+//! What a planner returns: plans, robots, segments and their statuses.
+
+use crate::grid::{Cell, Point};
+
+/// Outcome of one segment (one goal to the next).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SegmentStatus {
+    /// Planned by the requested planner.
+    Ok,
+    /// The requested planner failed and a complete fallback planner found the path.
+    Fallback,
+    /// No path was found; the segment has no path and the plan is partial.
+    Failed,
+}
+
+impl SegmentStatus {
+    /// The name used in plan files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ok => "ok",
+            Self::Fallback => "fallback",
+            Self::Failed => "failed",
+        }
+    }
+}
+
+/// Outcome of a whole plan.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlanStatus {
+    /// Every segment has a path.
+    Ok,
+    /// Some segments failed; the others are kept.
+    Partial,
+    /// No segment has a path.
+    Failed,
+}
+
+impl PlanStatus {
+    /// The name used in plan files.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Ok => "ok",
+            Self::Partial => "partial",
+            Self::Failed => "failed",
+        }
+    }
+
+    /// The status of a plan from its segment statuses.
+    pub fn from_segments<'a>(segments: impl IntoIterator<Item = &'a Segment>) -> Self {
+        let (mut ok, mut failed) = (0usize, 0usize);
+        for s in segments {
+            if s.status == SegmentStatus::Failed {
+                failed += 1;
+            } else {
+                ok += 1;
+            }
+        }
+        match (ok, failed) {
+            (_, 0) => Self::Ok,
+            (0, _) => Self::Failed,
+            _ => Self::Partial,
+        }
+    }
+}
+
+/// The path of one robot from one point to the next goal.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Segment {
+    /// Where the segment starts.
+    pub from: Point,
+    /// Where it ends.
+    pub to: Point,
+    /// Index of the goal reached at its end, if it ends at a goal.
+    pub to_goal: Option<usize>,
+    /// Name of the planner that produced `path`.
+    pub planner: String,
+    /// Outcome.
+    pub status: SegmentStatus,
+    /// Why the segment is not `ok` (empty when it is).
+    pub message: String,
+    /// The path before enhancement, when there is one.
+    pub initial_path: Option<Vec<Point>>,
+    /// The final path, `from` to `to` (empty if failed).
+    pub path: Vec<Point>,
+    /// Length of `path` in cells (0 if failed).
+    pub length: f64,
+}
+
+/// The plan of one robot.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RobotPlan {
+    /// Robot number, 0-based.
+    pub id: usize,
+    /// Start (and, for closed tours, end) position.
+    pub start: Point,
+    /// Goal indices in visiting order.
+    pub tour: Vec<usize>,
+    /// Consecutive segments.
+    pub segments: Vec<Segment>,
+    /// Sum of segment lengths.
+    pub length: f64,
+}
+
+/// Time spent per stage, in milliseconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Timings {
+    /// Goal ordering.
+    pub order_ms: f64,
+    /// Segment planning.
+    pub paths_ms: f64,
+    /// Path enhancement.
+    pub enhance_ms: f64,
+    /// Everything, including set-up and validation.
+    pub total_ms: f64,
+}
+
+/// A complete multi-goal plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TourPlan {
+    /// Overall outcome.
+    pub status: PlanStatus,
+    /// The goals, as given.
+    pub goals: Vec<Cell>,
+    /// One entry per robot.
+    pub robots: Vec<RobotPlan>,
+    /// Sum of robot lengths.
+    pub length: f64,
+    /// Time per stage.
+    pub timings: Timings,
+}

@@ -1,0 +1,106 @@
+//! The one place where core errors and panics become Python exceptions.
+//!
+//! The exception classes live in `multigoal.exceptions` (pure Python, so that they can derive
+//! from two built-ins at once); this file maps every `PlanError` variant onto one of them and
+//! fills its attributes.
+
+use std::panic::{catch_unwind, AssertUnwindSafe};
+
+use multigoal_core::{PlanError, PointProblem};
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+/// Runs core work without the GIL; errors become exceptions and a panic becomes
+/// `multigoal.exceptions.InternalError` instead of crossing into Python.
+pub fn run<T: Send>(py: Python<'_>, work: impl FnOnce() -> multigoal_core::Result<T> + Send) -> PyResult<T> {
+    match py.detach(|| catch_unwind(AssertUnwindSafe(work))) {
+        Ok(Ok(value)) => Ok(value),
+        Ok(Err(err)) => Err(to_pyerr(py, &err)),
+        Err(payload) => {
+            let text = payload
+                .downcast_ref::<&str>()
+                .map(ToString::to_string)
+                .or_else(|| payload.downcast_ref::<String>().cloned())
+                .unwrap_or_else(|| "unknown panic".to_string());
+            Err(make(py, "InternalError", &format!("internal error in the planner core: {text}"), None))
+        }
+    }
+}
+
+fn make(py: Python<'_>, class: &str, message: &str, kwargs: Option<&Bound<'_, PyDict>>) -> PyErr {
+    let built = py
+        .import("multigoal.exceptions")
+        .and_then(|m| m.getattr(class))
+        .and_then(|cls| cls.call((message,), kwargs));
+    match built {
+        Ok(instance) => PyErr::from_value(instance),
+        Err(err) => err,
+    }
+}
+
+fn reason(problem: &PointProblem) -> &'static str {
+    match problem {
+        PointProblem::OffMap { .. } => "off_map",
+        PointProblem::InObstacle => "obstacle",
+        PointProblem::TooClose { .. } => "too_close",
+        PointProblem::Duplicate { .. } => "duplicate",
+        PointProblem::Unreachable { .. } => "unreachable",
+    }
+}
+
+fn fill(err: &PlanError, kw: &Bound<'_, PyDict>) -> PyResult<&'static str> {
+    Ok(match err {
+        PlanError::EmptyMap { width, height } => {
+            kw.set_item("width", width)?;
+            kw.set_item("height", height)?;
+            "MapSizeError"
+        }
+        PlanError::MapTooLarge { width, height, limit } => {
+            kw.set_item("width", width)?;
+            kw.set_item("height", height)?;
+            kw.set_item("limit", limit)?;
+            "MapSizeError"
+        }
+        PlanError::ShapeMismatch { .. } => "MapFormatError",
+        PlanError::InvalidParameter { name, .. } => {
+            kw.set_item("name", name)?;
+            "InvalidParameterError"
+        }
+        PlanError::NotEnoughFreeCells { requested, .. } => {
+            kw.set_item("name", "random_goals")?;
+            kw.set_item("value", requested)?;
+            "InvalidParameterError"
+        }
+        PlanError::InvalidGoal { index, cell, problem } => {
+            kw.set_item("index", index)?;
+            kw.set_item("goal", (cell.x, cell.y))?;
+            kw.set_item("reason", reason(problem))?;
+            match problem {
+                PointProblem::Duplicate { first } => kw.set_item("other", first)?,
+                PointProblem::Unreachable { from } => kw.set_item("other", from.clone())?,
+                _ => {}
+            }
+            "InvalidGoalError"
+        }
+        PlanError::TooFewGoals { count, .. } => {
+            kw.set_item("reason", "too_few")?;
+            kw.set_item("other", count)?;
+            "InvalidGoalError"
+        }
+        PlanError::InvalidPoint { role, cell, problem } => {
+            kw.set_item("role", role)?;
+            kw.set_item("point", (cell.x, cell.y))?;
+            kw.set_item("reason", reason(problem))?;
+            "InvalidPointError"
+        }
+    })
+}
+
+/// The Python exception for a core error.
+pub fn to_pyerr(py: Python<'_>, err: &PlanError) -> PyErr {
+    let kw = PyDict::new(py);
+    match fill(err, &kw) {
+        Ok(class) => make(py, class, &err.to_string(), Some(&kw)),
+        Err(e) => e,
+    }
+}

@@ -1,0 +1,25 @@
+//! Python bindings of multigoal: the native module `multigoal._core`. Thin by design: convert,
+//! release the GIL, call the core, convert back. Users import from `multigoal`, not from here.
+
+mod convert;
+mod errors;
+mod goals;
+mod grid;
+mod plan;
+mod search;
+mod verify;
+
+use pyo3::prelude::*;
+
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<grid::PyGrid>()?;
+    m.add_class::<grid::PyCollisionModel>()?;
+    m.add_function(wrap_pyfunction!(search::find_path, m)?)?;
+    m.add_function(wrap_pyfunction!(goals::validate_goals, m)?)?;
+    m.add_function(wrap_pyfunction!(goals::random_goals, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::plan_tour, m)?)?;
+    m.add_function(wrap_pyfunction!(verify::check_plan, m)?)?;
+    m.add("DEFAULT_MAX_CELLS", multigoal_core::grid::DEFAULT_MAX_CELLS)?;
+    Ok(())
+}

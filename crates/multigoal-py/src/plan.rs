@@ -1,0 +1,74 @@
+//! `plan_tour`: the multi-goal pipeline; plans become plain dicts with numpy paths.
+
+use multigoal_core::pipeline::{plan_tour as core_plan_tour, Enhance, Order, Planner, TourSettings};
+use multigoal_core::solution::{RobotPlan, Segment, TourPlan};
+use numpy::PyReadonlyArray2;
+use pyo3::prelude::*;
+use pyo3::types::{PyDict, PyList};
+
+use crate::convert::{array_to_cells, points_to_array};
+use crate::errors::run;
+use crate::grid::PyCollisionModel;
+
+/// Plans a closed single-robot tour through `goals` ((n, 2) int64).
+#[pyfunction]
+#[pyo3(signature = (model, goals, order = "nearest", planner = "astar", enhance = "none", seed = 0))]
+pub fn plan_tour<'py>(py: Python<'py>, model: &PyCollisionModel, goals: PyReadonlyArray2<'_, i64>, order: &str, planner: &str, enhance: &str, seed: u64) -> PyResult<Bound<'py, PyDict>> {
+    let m = model.inner.clone();
+    let cells = array_to_cells(&goals);
+    let names = (order.to_string(), planner.to_string(), enhance.to_string());
+    let plan = run(py, move || {
+        let settings = TourSettings { order: Order::parse(&names.0)?, planner: Planner::parse(&names.1)?, enhance: Enhance::parse(&names.2)?, seed };
+        core_plan_tour(&m, &cells, &settings)
+    })?;
+    plan_to_dict(py, &plan)
+}
+
+fn plan_to_dict<'py>(py: Python<'py>, plan: &TourPlan) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    out.set_item("status", plan.status.name())?;
+    out.set_item("length", plan.length)?;
+    let robots = PyList::empty(py);
+    for r in &plan.robots {
+        robots.append(robot_to_dict(py, r)?)?;
+    }
+    out.set_item("robots", robots)?;
+    let t = PyDict::new(py);
+    t.set_item("order", plan.timings.order_ms)?;
+    t.set_item("paths", plan.timings.paths_ms)?;
+    t.set_item("enhance", plan.timings.enhance_ms)?;
+    t.set_item("total", plan.timings.total_ms)?;
+    out.set_item("timings_ms", t)?;
+    Ok(out)
+}
+
+fn robot_to_dict<'py>(py: Python<'py>, robot: &RobotPlan) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    out.set_item("id", robot.id)?;
+    out.set_item("start", (robot.start.x, robot.start.y))?;
+    out.set_item("tour", robot.tour.clone())?;
+    out.set_item("length", robot.length)?;
+    let segments = PyList::empty(py);
+    for s in &robot.segments {
+        segments.append(segment_to_dict(py, s)?)?;
+    }
+    out.set_item("segments", segments)?;
+    Ok(out)
+}
+
+fn segment_to_dict<'py>(py: Python<'py>, s: &Segment) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    out.set_item("from", (s.from.x, s.from.y))?;
+    out.set_item("to", (s.to.x, s.to.y))?;
+    out.set_item("to_goal", s.to_goal)?;
+    out.set_item("planner", &s.planner)?;
+    out.set_item("status", s.status.name())?;
+    out.set_item("message", &s.message)?;
+    match &s.initial_path {
+        Some(p) => out.set_item("initial_path", points_to_array(py, p)?)?,
+        None => out.set_item("initial_path", py.None())?,
+    }
+    out.set_item("path", points_to_array(py, &s.path)?)?;
+    out.set_item("length", s.length)?;
+    Ok(out)
+}

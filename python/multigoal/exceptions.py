@@ -1,0 +1,118 @@
+"""The exception tree of multigoal.
+
+Every error a user can cause derives from :class:`MultigoalError` and also from the fitting
+built-in (``ValueError`` for bad input, ``FileNotFoundError`` for a missing file), so callers
+can catch either. Each exception carries the offending input as attributes.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+__all__ = [
+    "GoalFormatError",
+    "InternalError",
+    "InvalidGoalError",
+    "InvalidParameterError",
+    "InvalidPointError",
+    "MapFileNotFoundError",
+    "MapFormatError",
+    "MapSizeError",
+    "MultigoalError",
+    "PlanFormatError",
+]
+
+
+class MultigoalError(Exception):
+    """Root of every error raised by multigoal."""
+
+
+class MapFormatError(MultigoalError, ValueError):
+    """A map file or array is malformed. ``path``, ``line`` and ``field`` say where."""
+
+    def __init__(self, message: str, *, path: Any = None, line: int | None = None, field: str | None = None):
+        where = str(path) if path is not None else "map"
+        if line is not None:
+            where += f", line {line}"
+        if field is not None:
+            where += f", field {field!r}"
+        super().__init__(f"{where}: {message}")
+        self.path = path
+        self.line = line
+        self.field = field
+
+
+class MapSizeError(MapFormatError):
+    """A map is empty or larger than the allowed number of cells (``max_cells``)."""
+
+    def __init__(self, message: str, *, width: int, height: int, limit: int | None = None, path: Any = None):
+        super().__init__(message, path=path)
+        self.width = width
+        self.height = height
+        self.limit = limit
+
+
+class MapFileNotFoundError(MultigoalError, FileNotFoundError):
+    """A map, image or goal file does not exist."""
+
+    def __init__(self, path: Any, what: str = "file"):
+        super().__init__(f"{what} not found: {path}")
+        self.path = path
+
+
+class GoalFormatError(MultigoalError, ValueError):
+    """A goal file is malformed. ``path`` and ``line`` say where."""
+
+    def __init__(self, message: str, *, path: Any = None, line: int | None = None):
+        where = str(path) if path is not None else "goals"
+        if line is not None:
+            where += f", line {line}"
+        super().__init__(f"{where}: {message}")
+        self.path = path
+        self.line = line
+
+
+class InvalidGoalError(MultigoalError, ValueError):
+    """A goal is unusable. ``index`` is its position in the input (0-based, or None when the
+    whole set is at fault), ``goal`` its (x, y), ``reason`` one of ``off_map``, ``obstacle``,
+    ``too_close``, ``duplicate``, ``unreachable``, ``too_few``, ``not_integer``; ``other`` the
+    index of the duplicated goal or the goals it cannot reach."""
+
+    def __init__(self, message: str, *, index: int | None = None, goal: tuple[float, float] | None = None,
+                 reason: str = "", other: Any = None):
+        super().__init__(message)
+        self.index = index
+        self.goal = goal
+        self.reason = reason
+        self.other = other
+
+
+class InvalidPointError(MultigoalError, ValueError):
+    """The start or end of a single query is unusable. ``role`` is ``start`` or ``goal``."""
+
+    def __init__(self, message: str, *, role: str, point: tuple[float, float], reason: str = ""):
+        super().__init__(message)
+        self.role = role
+        self.point = point
+        self.reason = reason
+
+
+class InvalidParameterError(MultigoalError, ValueError):
+    """An option has a bad value. ``name`` is the option, ``value`` what was given."""
+
+    def __init__(self, message: str, *, name: str, value: Any = None):
+        super().__init__(message)
+        self.name = name
+        self.value = value
+
+
+class PlanFormatError(MultigoalError, ValueError):
+    """A plan file does not follow the ``multigoal/plan@1`` schema."""
+
+    def __init__(self, message: str, *, path: Any = None):
+        super().__init__(f"{path}: {message}" if path is not None else message)
+        self.path = path
+
+
+class InternalError(MultigoalError, RuntimeError):
+    """A bug inside multigoal (a Rust panic caught at the boundary). Please report it."""
