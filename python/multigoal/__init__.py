@@ -1,5 +1,22 @@
-"""multigoal: shortest collision-free multi-goal tours on 2D occupancy grids."""
-from .exceptions import *  # noqa: F403
+"""multigoal: shortest collision-free multi-goal tours on 2D occupancy grids.
+
+Coordinates everywhere: cell ``(x, y)`` is column ``x``, row ``y``, 0-based, row 0 on top;
+distances in cells. See the README for the collision model.
+"""
+
+from .api import ENHANCERS, ORDERS, PLANNERS, PathResult, find_path, plan, random_goals
+from .check import CheckProblem, CheckReport, check
+from .exceptions import (GoalFormatError, InternalError, InvalidGoalError, InvalidParameterError, InvalidPointError,
+                         MapFileNotFoundError, MapFormatError, MapSizeError, MultigoalError, PlanFormatError)
 from .grid import DEFAULT_MAX_CELLS, OccupancyGrid
+from .plan import MapInfo, Plan, RobotPlan, Segment
 
 __version__ = "0.1.0"
+
+__all__ = [
+    "DEFAULT_MAX_CELLS", "ENHANCERS", "ORDERS", "PLANNERS",
+    "CheckProblem", "CheckReport", "GoalFormatError", "InternalError", "InvalidGoalError", "InvalidParameterError",
+    "InvalidPointError", "MapFileNotFoundError", "MapFormatError", "MapSizeError", "MapInfo", "MultigoalError",
+    "OccupancyGrid", "PathResult", "Plan", "PlanFormatError", "RobotPlan", "Segment",
+    "check", "find_path", "plan", "random_goals",
+]

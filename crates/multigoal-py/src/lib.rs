@@ -1,6 +1,9 @@
 //! Python bindings of multigoal: the native module `multigoal._core`. Thin by design: convert,
 //! release the GIL, call the core, convert back. Users import from `multigoal`, not from here.
 
+// PyO3 hands extracted arguments (numpy views) to functions by value.
+#![allow(clippy::needless_pass_by_value)]
+
 mod convert;
 mod errors;
 mod goals;

@@ -1,0 +1,144 @@
+"""The public planning API: ``plan``, ``find_path``, ``random_goals``."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from os import PathLike
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from .exceptions import InvalidParameterError
+from .grid import OccupancyGrid
+from .plan import MapInfo, Plan, RobotPlan, Segment
+
+__all__ = ["ORDERS", "PLANNERS", "ENHANCERS", "PathResult", "find_path", "plan", "random_goals"]
+
+#: Goal orderings: ``given`` keeps the input order, ``nearest`` is nearest-neighbour on
+#: straight-line distances from goal 0.
+ORDERS = ("nearest", "given")
+#: Segment planners: ``astar`` is A* on the 8-connected grid of free cell centres (optimal there).
+PLANNERS = ("astar",)
+#: Path enhancement: ``none`` keeps the planner's path.
+ENHANCERS = ("none",)
+MODES = ("visit-all", "split")
+
+
+def _choice(name: str, value: Any, allowed: tuple[str, ...]) -> str:
+    if value not in allowed:
+        raise InvalidParameterError(f"unknown {name} {value!r} (choose from {', '.join(allowed)})", name=name, value=value)
+    return str(value)
+
+
+def _as_grid(grid: OccupancyGrid | str | PathLike[str]) -> OccupancyGrid:
+    if isinstance(grid, OccupancyGrid):
+        return grid
+    return OccupancyGrid.load(grid)
+
+
+def _as_goals(goals: Any) -> np.ndarray:
+    from .io.goals import load_goals, parse_goals
+
+    if isinstance(goals, (str, PathLike)):
+        return load_goals(goals)
+    return parse_goals(goals)
+
+
+def _seed(seed: Any) -> int:
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < 2**64:
+        raise InvalidParameterError(f"seed must be an integer from 0 to 2**64 - 1, got {seed!r}", name="seed", value=seed)
+    return int(seed)
+
+
+def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = "nearest", planner: str = "astar",
+         enhance: str = "none", clearance: float = 0.5, seed: int = 0, robots: int = 1, mode: str = "visit-all",
+         robot_radius: float | None = None) -> Plan:
+    """Plan a shortest collision-free closed tour through ``goals``.
+
+    :param grid: an :class:`OccupancyGrid` or a map file.
+    :param goals: ``(n, 2)`` array-like of cells ``(x, y)``, or a goal file (CSV, JSON, ``.scen``).
+    :param order: goal ordering, one of :data:`ORDERS`.
+    :param planner: segment planner, one of :data:`PLANNERS`.
+    :param enhance: path enhancement, one of :data:`ENHANCERS`.
+    :param clearance: distance in cells that every point of every path keeps from obstacle
+        squares and the map border (0.5: no cutting of obstacle corners).
+    :param seed: seed of every random choice; equal seeds give equal plans.
+    :param robots: number of robots (only 1 is available in this version).
+    :param mode: ``visit-all`` or ``split`` (the same for one robot).
+    :param robot_radius: robot radius in cells, recorded in the plan (default: the clearance).
+    :returns: the :class:`Plan`; a segment that could not be planned has status ``failed``.
+    :raises InvalidGoalError: for a goal off the map, in or too close to an obstacle, duplicated,
+        unreachable from the others, or fewer than 2 goals.
+    :raises InvalidParameterError: for an unknown method name or an out-of-range number.
+    """
+    g = _as_grid(grid)
+    pts = _as_goals(goals)
+    settings = {"order": _choice("order", order, ORDERS), "planner": _choice("planner", planner, PLANNERS),
+                "enhance": _choice("enhance", enhance, ENHANCERS), "clearance": float(clearance),
+                "robot_radius": float(clearance if robot_radius is None else robot_radius),
+                "mode": _choice("mode", mode, MODES), "seed": _seed(seed), "robots": int(robots)}
+    if robots != 1:
+        raise InvalidParameterError(f"robots={robots}: only single-robot planning is available in this version",
+                                    name="robots", value=robots)
+    raw = _core.plan_tour(g.model(clearance), pts, settings["order"], settings["planner"], settings["enhance"],
+                          settings["seed"])
+    return _plan_from_core(g, pts, settings, raw)
+
+
+def _plan_from_core(grid: OccupancyGrid, goals: np.ndarray, settings: dict[str, Any], raw: dict[str, Any]) -> Plan:
+    robots = []
+    for r in raw["robots"]:
+        segments = [Segment(from_=s["from"], to=s["to"], to_goal=s["to_goal"], planner=s["planner"],
+                            status=s["status"], path=s["path"], length=s["length"], message=s["message"],
+                            initial_path=s["initial_path"]) for s in r["segments"]]
+        robots.append(RobotPlan(id=r["id"], start=r["start"], tour=list(r["tour"]), length=r["length"],
+                                segments=segments))
+    info = MapInfo(source=grid.source, width=grid.width, height=grid.height, resolution=grid.resolution,
+                   origin=grid.origin)
+    return Plan(map=info, settings=settings, goals=goals, status=raw["status"], length=raw["length"], robots=robots,
+                timings_ms=dict(raw["timings_ms"]))
+
+
+@dataclass(frozen=True)
+class PathResult:
+    """A point-to-point path: ``status`` is ``ok`` or ``no_path``; ``path`` a ``(k, 2)`` array."""
+
+    status: str
+    path: np.ndarray
+    length: float
+    planner: str
+    expanded: int
+
+
+def _cell(name: str, value: Any) -> tuple[int, int]:
+    arr = np.asarray(value, dtype=np.float64).reshape(-1)
+    if arr.size != 2 or not np.all(np.isfinite(arr)) or not np.all(arr == np.round(arr)):
+        raise InvalidParameterError(f"{name} must be a cell x,y with integer coordinates, got {value!r}",
+                                    name=name, value=value)
+    return int(arr[0]), int(arr[1])
+
+
+def find_path(grid: OccupancyGrid | str | PathLike[str], start: Any, goal: Any, *, planner: str = "astar",
+              clearance: float = 0.5) -> PathResult:
+    """Shortest path between two cells with the given planner.
+
+    :raises InvalidPointError: if start or goal is off the map or not free at the clearance.
+    """
+    g = _as_grid(grid)
+    name = _choice("planner", planner, PLANNERS)
+    raw = _core.find_path(g.model(clearance), _cell("start", start), _cell("goal", goal), name)
+    return PathResult(status=raw["status"], path=raw["path"], length=raw["length"], planner=name,
+                      expanded=raw["expanded"])
+
+
+def random_goals(grid: OccupancyGrid | str | PathLike[str], count: int, *, clearance: float = 0.5,
+                 seed: int = 0) -> np.ndarray:
+    """``count`` distinct random goals, free at the clearance and mutually reachable, seeded.
+
+    :raises InvalidParameterError: if the largest connected free region is too small.
+    """
+    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
+        raise InvalidParameterError(f"count must be a non-negative integer, got {count!r}", name="count", value=count)
+    g = _as_grid(grid)
+    return _core.random_goals(g.model(clearance), int(count), _seed(seed))

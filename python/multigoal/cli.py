@@ -1,0 +1,203 @@
+"""The ``multigoal`` command line.
+
+Exit codes: 0 success; 1 a plan is partial or a check found problems; 2 bad input (the message
+names the input); 3 an internal error.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any, Sequence
+
+from .exceptions import InternalError, MultigoalError
+
+__all__ = ["main"]
+
+EXIT_OK, EXIT_PARTIAL, EXIT_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # one line, exit 2, as for every input error
+        self.exit(EXIT_INPUT, f"{self.prog}: error: {message}\n")
+
+
+def _xy(text: str) -> tuple[int, int]:
+    parts = text.replace(" ", "").split(",")
+    try:
+        x, y = (int(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected X,Y with integer cells, got {text!r}") from None
+    return x, y
+
+
+def _map_options(args: argparse.Namespace) -> dict[str, Any]:
+    opts: dict[str, Any] = {}
+    if args.max_cells is not None:
+        opts["max_cells"] = args.max_cells
+    if args.threshold is not None:
+        opts["threshold"] = args.threshold
+    if args.unknown_free:
+        opts["unknown_blocked"] = False
+    return opts
+
+
+def _load(args: argparse.Namespace) -> Any:
+    from .grid import OccupancyGrid
+
+    return OccupancyGrid.load(args.map, **_map_options(args))
+
+
+def _add_map(p: argparse.ArgumentParser) -> None:
+    p.add_argument("map", help="map file: MovingAI .map, ROS map_server .yaml, .png/.pgm image or .npy array")
+    p.add_argument("--max-cells", type=int, help="refuse maps with more cells (default 67108864)")
+    p.add_argument("--threshold", type=float, help="plain images: grey level below which a pixel is blocked (0..1)")
+    p.add_argument("--unknown-free", action="store_true", help="ROS maps: treat unknown cells as free")
+
+
+def _summary(plan: Any) -> str:
+    n_seg = len(plan.segments)
+    failed, fallback = plan.count("failed"), plan.count("fallback")
+    s = plan.settings
+    return (f"{len(plan.goals)} goals, order {s['order']}, planner {s['planner']}, enhance {s['enhance']}: "
+            f"status {plan.status}, length {plan.length:.3f} cells, {n_seg} segments "
+            f"({failed} failed, {fallback} fallback), {plan.timings_ms.get('total', 0.0):.2f} ms")
+
+
+def cmd_plan(args: argparse.Namespace) -> int:
+    from .api import plan as make_plan, random_goals
+
+    grid = _load(args)
+    if args.goals is not None:
+        goals: Any = args.goals
+    else:
+        goals = random_goals(grid, args.random_goals, clearance=args.clearance, seed=args.seed)
+    result = make_plan(grid, goals, order=args.order, planner=args.planner, enhance=args.enhance,
+                       clearance=args.clearance, seed=args.seed)
+    out = result.to_json(Path(args.out) / "plan.json")
+    print(f"{_summary(result)}\nwrote {out}")
+    return EXIT_OK if result.status == "ok" else EXIT_PARTIAL
+
+
+def cmd_path(args: argparse.Namespace) -> int:
+    from .api import find_path
+
+    result = find_path(_load(args), args.start, args.goal, planner=args.planner, clearance=args.clearance)
+    if args.json:
+        print(json.dumps({"status": result.status, "planner": result.planner,
+                          "length": None if result.status != "ok" else result.length, "expanded": result.expanded,
+                          "path": result.path.tolist()}))
+    elif result.status == "ok":
+        print(f"{result.planner}: length {result.length:.5f} cells, {len(result.path)} points, "
+              f"{result.expanded} expanded")
+    else:
+        print(f"{result.planner}: no path from {args.start} to {args.goal}")
+    return EXIT_OK if result.status == "ok" else EXIT_PARTIAL
+
+
+def cmd_check(args: argparse.Namespace) -> int:
+    from .check import check
+    from .plan import Plan
+
+    report = check(_load(args), Plan.from_json(args.plan))
+    if args.json:
+        print(json.dumps(report.to_dict()))
+    elif report.valid:
+        print(f"valid: {report.pieces_checked} straight pieces checked")
+    else:
+        print(f"invalid: {len(report.problems)} problem(s)")
+        for p in report.problems:
+            print(f"  {p}")
+    return EXIT_OK if report.valid else EXIT_PARTIAL
+
+
+def cmd_info(args: argparse.Namespace) -> int:
+    info = _load(args).info(args.clearance)
+    if args.json:
+        print(json.dumps(info))
+        return EXIT_OK
+    res = "unknown" if info["resolution"] is None else f"{info['resolution']} m/cell"
+    print(f"{info['source']}: {info['width']} x {info['height']} cells, {info['blocked']} blocked "
+          f"({100.0 * info['blocked'] / info['cells']:.1f}%), resolution {res}\n"
+          f"at clearance {info['clearance']}: {info['free_at_clearance']} free cells in {info['components']} "
+          f"connected component(s), largest {info['largest_component']}")
+    return EXIT_OK
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    from .demo import run_demo
+
+    ok, lines = run_demo(Path(args.out))
+    print("\n".join(lines))
+    return EXIT_OK if ok else EXIT_PARTIAL
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    from .api import ENHANCERS, ORDERS, PLANNERS
+
+    parser = _Parser(prog="multigoal", description="Shortest collision-free multi-goal tours on occupancy grids.")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    p = sub.add_parser("plan", help="plan a closed tour through goals; writes DIR/plan.json")
+    _add_map(p)
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--goals", help="goal file: CSV (x,y per line), JSON, or MovingAI .scen")
+    src.add_argument("--random-goals", type=int, metavar="N", help="N random free, mutually reachable goals")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--clearance", type=float, default=0.5, help="cells kept from obstacles (default 0.5)")
+    p.add_argument("--order", choices=ORDERS, default="nearest")
+    p.add_argument("--planner", choices=PLANNERS, default="astar")
+    p.add_argument("--enhance", choices=ENHANCERS, default="none")
+    p.add_argument("--out", default=".", help="output folder (default: current)")
+    p.set_defaults(func=cmd_plan)
+
+    p = sub.add_parser("path", help="one point-to-point path")
+    _add_map(p)
+    p.add_argument("--from", dest="start", type=_xy, required=True, metavar="X,Y")
+    p.add_argument("--to", dest="goal", type=_xy, required=True, metavar="X,Y")
+    p.add_argument("--planner", choices=PLANNERS, default="astar")
+    p.add_argument("--clearance", type=float, default=0.5)
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_path)
+
+    p = sub.add_parser("check", help="validate a plan file against a map (exit 0 valid, 1 not)")
+    _add_map(p)
+    p.add_argument("plan", help="plan.json")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_check)
+
+    p = sub.add_parser("info", help="size, blocked cells, connected components, resolution")
+    _add_map(p)
+    p.add_argument("--clearance", type=float, default=0.5)
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_info)
+
+    p = sub.add_parser("demo", help="run the bundled demonstration scenario")
+    p.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
+    p.set_defaults(func=cmd_demo)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``multigoal`` command; returns the exit code."""
+    try:
+        args = _build_parser().parse_args(argv)
+    except SystemExit as exc:  # argparse: --help (0) or a usage error (2), already printed
+        return int(exc.code or 0)
+    try:
+        return int(args.func(args))
+    except InternalError as exc:
+        print(f"multigoal: internal error: {exc}", file=sys.stderr)
+        return EXIT_INTERNAL
+    except (MultigoalError, OSError) as exc:
+        print(f"multigoal: error: {exc}", file=sys.stderr)
+        return EXIT_INPUT
+    except KeyboardInterrupt:
+        print("multigoal: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

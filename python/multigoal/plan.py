@@ -1,0 +1,213 @@
+"""Plans and the plan file ``plan.json`` (schema ``multigoal/plan@1``).
+
+A plan holds the map's identity, every setting used, the goals, and per robot its tour and its
+segments (one per goal-to-goal leg). Coordinates are in cells (x = column, y = row). A single
+robot starts at the first goal of its tour and its last segment returns there. A failed
+segment stays in the plan with status ``failed``, a message and an empty path; ``length``
+counts only the segments that have a path.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from importlib import resources
+from os import PathLike
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .exceptions import MapFileNotFoundError, PlanFormatError
+
+__all__ = ["PLAN_SCHEMA", "MapInfo", "Plan", "RobotPlan", "Segment", "plan_schema"]
+
+#: The schema identifier written into every plan file.
+PLAN_SCHEMA = "multigoal/plan@1"
+
+
+def plan_schema() -> dict[str, Any]:
+    """The JSON Schema of ``multigoal/plan@1`` shipped with the package."""
+    text = resources.files("multigoal").joinpath("schema/plan-1.schema.json").read_text(encoding="utf-8")
+    return json.loads(text)
+
+
+def _points(array: Any, width: int = 2) -> np.ndarray:
+    out = np.asarray(array, dtype=np.float64)
+    return out.reshape(-1, width) if out.size else np.zeros((0, width))
+
+
+def _num(v: float) -> float | int:
+    """Integral floats are written as integers: cell paths stay short and readable."""
+    f = float(v)
+    return int(f) if f.is_integer() and abs(f) < 2**53 else f
+
+
+def _point_list(points: np.ndarray) -> list[list[float | int]]:
+    return [[_num(x) for x in row] for row in points]
+
+
+@dataclass
+class Segment:
+    """One leg of a robot's plan: from a point to the next goal."""
+
+    from_: tuple[float, float]
+    to: tuple[float, float]
+    to_goal: int | None
+    planner: str
+    status: str
+    path: np.ndarray
+    length: float
+    message: str = ""
+    initial_path: np.ndarray | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {"from": [_num(v) for v in self.from_], "to": [_num(v) for v in self.to],
+                               "to_goal": self.to_goal, "planner": self.planner, "status": self.status}
+        if self.status != "ok" or self.message:
+            out["message"] = self.message
+        if self.initial_path is not None:
+            out["initial_path"] = _point_list(self.initial_path)
+        out["path"] = _point_list(self.path)
+        out["length"] = float(self.length)
+        return out
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> Segment:
+        initial = d.get("initial_path")
+        return cls(from_=tuple(map(float, d["from"])), to=tuple(map(float, d["to"])), to_goal=d["to_goal"],
+                   planner=d["planner"], status=d["status"], path=_points(d["path"]), length=float(d["length"]),
+                   message=d.get("message", "") or "", initial_path=None if initial is None else _points(initial))
+
+
+@dataclass
+class RobotPlan:
+    """The plan of one robot: its start, goal order, segments and (for fleets) trajectory."""
+
+    id: int
+    start: tuple[float, float]
+    tour: list[int]
+    length: float
+    segments: list[Segment]
+    trajectory: np.ndarray | None = None
+
+    @property
+    def path(self) -> np.ndarray:
+        """The whole route as one ``(k, 2)`` array (segments joined, shared points once)."""
+        parts = [s.path for s in self.segments if len(s.path)]
+        if not parts:
+            return np.zeros((0, 2))
+        return np.vstack([parts[0]] + [p[1:] for p in parts[1:]])
+
+    def to_dict(self) -> dict[str, Any]:
+        out: dict[str, Any] = {"id": self.id, "start": [_num(v) for v in self.start], "tour": list(self.tour),
+                               "length": float(self.length), "segments": [s.to_dict() for s in self.segments]}
+        if self.trajectory is not None:
+            out["trajectory"] = [[float(v) for v in row] for row in self.trajectory]
+        return out
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> RobotPlan:
+        traj = d.get("trajectory")
+        return cls(id=int(d["id"]), start=tuple(map(float, d["start"])), tour=[int(g) for g in d["tour"]],
+                   length=float(d["length"]), segments=[Segment.from_dict(s) for s in d["segments"]],
+                   trajectory=None if traj is None else _points(traj, 3))
+
+
+@dataclass
+class MapInfo:
+    """Which map a plan was made on."""
+
+    source: str | None
+    width: int
+    height: int
+    resolution: float | None = None
+    origin: tuple[float, float, float] | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"source": self.source, "width": self.width, "height": self.height, "resolution": self.resolution,
+                "origin": list(self.origin) if self.origin is not None else None}
+
+
+@dataclass
+class Plan:
+    """A multi-goal plan. ``robots[i].segments[j].path`` is a ``(k, 2)`` float array."""
+
+    map: MapInfo
+    settings: dict[str, Any]
+    goals: np.ndarray
+    status: str
+    length: float
+    robots: list[RobotPlan]
+    timings_ms: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def segments(self) -> list[Segment]:
+        """All segments of all robots, in order."""
+        return [s for r in self.robots for s in r.segments]
+
+    def count(self, status: str) -> int:
+        """Number of segments with the given status (``ok``, ``fallback``, ``failed``)."""
+        return sum(1 for s in self.segments if s.status == status)
+
+    def to_dict(self) -> dict[str, Any]:
+        """The plan as plain JSON-ready data (schema ``multigoal/plan@1``)."""
+        return {"schema": PLAN_SCHEMA, "map": self.map.to_dict(), "settings": dict(self.settings),
+                "goals": [[int(x), int(y)] for x, y in np.asarray(self.goals).reshape(-1, 2)],
+                "status": self.status, "length": float(self.length),
+                "robots": [r.to_dict() for r in self.robots],
+                "timings_ms": {k: float(v) for k, v in self.timings_ms.items()}}
+
+    def to_json(self, path: str | PathLike[str]) -> Path:
+        """Write the plan file; creates missing folders. Returns the path written."""
+        target = Path(path)
+        target.parent.mkdir(parents=True, exist_ok=True)
+        target.write_text(json.dumps(self.to_dict(), indent=1) + "\n", encoding="utf-8")
+        return target
+
+    @classmethod
+    def from_dict(cls, d: Any, source: Any = None) -> Plan:
+        """A plan from parsed JSON, validated against the schema.
+
+        :raises PlanFormatError: naming the first place where the data breaks the schema.
+        """
+        validate_plan_dict(d, source)
+        m = d["map"]
+        info = MapInfo(source=m["source"], width=int(m["width"]), height=int(m["height"]),
+                       resolution=m["resolution"], origin=None if m["origin"] is None else tuple(m["origin"]))
+        goals = np.asarray(d["goals"], dtype=np.float64).reshape(-1, 2)
+        if not np.all(goals == np.round(goals)):
+            raise PlanFormatError("goals must be cells (integer coordinates)", path=source)
+        return cls(map=info, settings=dict(d["settings"]), goals=goals.astype(np.int64), status=d["status"],
+                   length=float(d["length"]), robots=[RobotPlan.from_dict(r) for r in d["robots"]],
+                   timings_ms=dict(d["timings_ms"]))
+
+    @classmethod
+    def from_json(cls, path: str | PathLike[str]) -> Plan:
+        """Read and validate a plan file.
+
+        :raises MapFileNotFoundError: if the file does not exist.
+        :raises PlanFormatError: if it is not JSON or breaks the schema.
+        """
+        p = Path(path)
+        if not p.is_file():
+            raise MapFileNotFoundError(p, "plan file")
+        try:
+            data = json.loads(p.read_text(encoding="utf-8"))
+        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
+            raise PlanFormatError(f"not valid JSON ({exc})", path=p) from None
+        return cls.from_dict(data, source=p)
+
+
+def validate_plan_dict(data: Any, source: Any = None) -> None:
+    """Validate plan data against ``multigoal/plan@1``.
+
+    :raises PlanFormatError: with the JSON path of the first violation.
+    """
+    import jsonschema
+
+    validator = jsonschema.Draft202012Validator(plan_schema())
+    error = jsonschema.exceptions.best_match(validator.iter_errors(data))
+    if error is not None:
+        where = "/".join(str(p) for p in error.absolute_path) or "(top level)"
+        raise PlanFormatError(f"does not follow {PLAN_SCHEMA} at {where}: {error.message}", path=source)
