@@ -12,6 +12,7 @@
 //! * [`verify`]: the independent plan checker.
 #![deny(missing_docs)]
 
+pub mod bnm;
 pub mod collision;
 pub mod error;
 pub mod geometry;

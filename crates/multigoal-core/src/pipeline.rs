@@ -2,14 +2,22 @@
 
 use std::time::Instant;
 
+use crate::bnm::{Bnm, BnmStatus};
 use crate::collision::CollisionModel;
 use crate::error::{PlanError, Result};
 use crate::goals::validate_goals;
-use crate::grid::{polyline_length, Cell};
+use crate::grid::{polyline_length, Cell, Point};
+use crate::pem::enhance;
+use crate::potential::PotentialKind;
 use crate::search::astar::AStar;
 use crate::search::SearchStatus;
 use crate::solution::{PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
+use crate::tour::ga::{ga_tour, GaSettings};
 use crate::tour::nearest::nearest_neighbour;
+
+fn unknown(name: &'static str, value: &str, choices: &[&str]) -> PlanError {
+    PlanError::InvalidParameter { name, message: format!("unknown value {value:?} (choose from {})", choices.join(", ")) }
+}
 
 /// How the visiting order of the goals is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -18,6 +26,8 @@ pub enum Order {
     Given,
     /// Nearest neighbour on straight-line distances, from goal 0.
     Nearest,
+    /// The paper's genetic algorithm on straight-line distances.
+    Ga,
 }
 
 impl Order {
@@ -29,7 +39,8 @@ impl Order {
         match name {
             "given" => Ok(Self::Given),
             "nearest" => Ok(Self::Nearest),
-            _ => Err(unknown("order", name, &["given", "nearest"])),
+            "ga" => Ok(Self::Ga),
+            _ => Err(unknown("order", name, &["ga", "nearest", "given"])),
         }
     }
 }
@@ -39,6 +50,8 @@ impl Order {
 pub enum Planner {
     /// A* on the 8-connected grid (optimal on that graph).
     AStar,
+    /// The paper's Boundary Node Method.
+    Bnm,
 }
 
 impl Planner {
@@ -49,7 +62,8 @@ impl Planner {
     pub fn parse(name: &str) -> Result<Self> {
         match name {
             "astar" => Ok(Self::AStar),
-            _ => Err(unknown("planner", name, &["astar"])),
+            "bnm" => Ok(Self::Bnm),
+            _ => Err(unknown("planner", name, &["bnm", "astar"])),
         }
     }
 
@@ -57,6 +71,7 @@ impl Planner {
     pub fn name(self) -> &'static str {
         match self {
             Self::AStar => "astar",
+            Self::Bnm => "bnm",
         }
     }
 }
@@ -66,6 +81,8 @@ impl Planner {
 pub enum Enhance {
     /// Keep the planner's path.
     None,
+    /// The paper's Path Enhancement Method (greedy line-of-sight shortcutting).
+    Pem,
 }
 
 impl Enhance {
@@ -76,13 +93,27 @@ impl Enhance {
     pub fn parse(name: &str) -> Result<Self> {
         match name {
             "none" => Ok(Self::None),
-            _ => Err(unknown("enhance", name, &["none"])),
+            "pem" => Ok(Self::Pem),
+            _ => Err(unknown("enhance", name, &["pem", "none"])),
         }
     }
 }
 
-fn unknown(name: &'static str, value: &str, choices: &[&str]) -> PlanError {
-    PlanError::InvalidParameter { name, message: format!("unknown value {value:?} (choose from {})", choices.join(", ")) }
+/// Parses a potential name (`paper`, `literal`, `euclidean`) with the paper weight.
+///
+/// # Errors
+/// [`PlanError::InvalidParameter`] for an unknown name or a weight that is negative or not
+/// finite.
+pub fn parse_potential(name: &str, weight: f64) -> Result<PotentialKind> {
+    if !weight.is_finite() || weight < 0.0 {
+        return Err(PlanError::InvalidParameter { name: "potential_weight", message: format!("{weight} (must be finite and >= 0)") });
+    }
+    match name {
+        "paper" => Ok(PotentialKind::Paper { weight }),
+        "literal" => Ok(PotentialKind::Literal),
+        "euclidean" => Ok(PotentialKind::Euclidean),
+        _ => Err(unknown("potential", name, &["paper", "euclidean", "literal"])),
+    }
 }
 
 /// Settings of a single-robot tour.
@@ -94,14 +125,42 @@ pub struct TourSettings {
     pub planner: Planner,
     /// Path enhancement.
     pub enhance: Enhance,
+    /// Potential of the BNM.
+    pub potential: PotentialKind,
+    /// Planner that re-plans a failed segment (`None`: the segment stays failed).
+    pub fallback: Option<Planner>,
+    /// Genetic algorithm parameters (for [`Order::Ga`]).
+    pub ga: GaSettings,
     /// Seed of every random choice.
     pub seed: u64,
 }
 
 impl Default for TourSettings {
+    /// The paper's pipeline: GA ordering, BNM, PEM, A* fallback.
     fn default() -> Self {
-        Self { order: Order::Nearest, planner: Planner::AStar, enhance: Enhance::None, seed: 0 }
+        Self {
+            order: Order::Ga,
+            planner: Planner::Bnm,
+            enhance: Enhance::Pem,
+            potential: PotentialKind::DEFAULT,
+            fallback: Some(Planner::AStar),
+            ga: GaSettings::default(),
+            seed: 0,
+        }
     }
+}
+
+/// The order of the goals under the settings (a closed tour from goal 0).
+///
+/// # Errors
+/// Invalid GA settings.
+pub fn order_goals(goals: &[Cell], settings: &TourSettings) -> Result<Vec<usize>> {
+    let dist = |a: usize, b: usize| goals[a].centre().distance(goals[b].centre());
+    Ok(match settings.order {
+        Order::Given => (0..goals.len()).collect(),
+        Order::Nearest => nearest_neighbour(goals.len(), dist),
+        Order::Ga => ga_tour(goals.len(), &dist, &settings.ga, settings.seed)?,
+    })
 }
 
 /// Plans a closed tour for one robot that starts at the first goal of the tour, visits every
@@ -109,59 +168,112 @@ impl Default for TourSettings {
 /// others stay.
 ///
 /// # Errors
-/// Invalid goals (see [`validate_goals`]).
+/// Invalid goals (see [`validate_goals`]) or settings.
 pub fn plan_tour(model: &CollisionModel, goals: &[Cell], settings: &TourSettings) -> Result<TourPlan> {
     let t0 = Instant::now();
+    settings.ga.validate()?;
     validate_goals(model, goals, 2)?;
     let t_order = Instant::now();
-    let order = match settings.order {
-        Order::Given => (0..goals.len()).collect(),
-        Order::Nearest => nearest_neighbour(goals.len(), |a, b| goals[a].centre().distance(goals[b].centre())),
-    };
-    let order_ms = ms(t_order);
-    let t_paths = Instant::now();
-    let mut search = AStar::new(model.grid().cell_count());
+    let order = order_goals(goals, settings)?;
+    let mut timings = Timings { order_ms: ms(t_order), ..Timings::default() };
+    let mut planners = SegmentPlanners::new(model);
     let mut segments = Vec::with_capacity(order.len());
     for (k, &from) in order.iter().enumerate() {
         let to = order[(k + 1) % order.len()];
-        segments.push(plan_segment(model, &mut search, settings.planner, goals, from, to));
+        segments.push(planners.segment(settings, goals, from, to, &mut timings));
     }
-    let paths_ms = ms(t_paths);
     let length = segments.iter().map(|s| s.length).sum();
     let status = PlanStatus::from_segments(&segments);
     let robot = RobotPlan { id: 0, start: goals[order[0]].centre(), tour: order, segments, length };
-    let timings = Timings { order_ms, paths_ms, enhance_ms: 0.0, total_ms: ms(t0) };
+    timings.total_ms = ms(t0);
     Ok(TourPlan { status, goals: goals.to_vec(), robots: vec![robot], length, timings })
 }
 
-fn plan_segment(model: &CollisionModel, search: &mut AStar, planner: Planner, goals: &[Cell], from: usize, to: usize) -> Segment {
-    let (a, b) = (goals[from], goals[to]);
-    let found = match planner {
-        Planner::AStar => search.find_path(model, a, b),
-    };
-    let mut segment = Segment {
-        from: a.centre(),
-        to: b.centre(),
-        to_goal: Some(to),
-        planner: planner.name().to_string(),
-        status: SegmentStatus::Ok,
-        message: String::new(),
-        initial_path: None,
-        path: Vec::new(),
-        length: 0.0,
-    };
-    if found.status == SearchStatus::Found {
-        segment.path = found.cells.iter().map(|c| c.centre()).collect();
-        segment.length = polyline_length(&segment.path);
-    } else {
-        segment.status = SegmentStatus::Failed;
-        segment.message = format!("{} found no path from goal {from} ({}, {}) to goal {to} ({}, {})", planner.name(), a.x, a.y, b.x, b.y);
+/// The planners of one tour, with their reusable search state.
+pub struct SegmentPlanners<'m> {
+    model: &'m CollisionModel,
+    astar: Option<AStar>,
+    bnm: Option<Bnm>,
+}
+
+/// A raw path from one planner run: the cells, or why there is none.
+type Raw = std::result::Result<Vec<Cell>, String>;
+
+impl<'m> SegmentPlanners<'m> {
+    /// Planners over `model`; their state is allocated on first use.
+    pub fn new(model: &'m CollisionModel) -> Self {
+        Self { model, astar: None, bnm: None }
     }
-    segment
+
+    /// Runs one planner from `a` to `b`.
+    pub fn run(&mut self, planner: Planner, potential: PotentialKind, a: Cell, b: Cell) -> Raw {
+        let cells = self.model.grid().cell_count();
+        match planner {
+            Planner::AStar => {
+                let found = self.astar.get_or_insert_with(|| AStar::new(cells)).find_path(self.model, a, b);
+                if found.status == SearchStatus::Found { Ok(found.cells) } else { Err("astar found no path".to_string()) }
+            }
+            Planner::Bnm => {
+                let found = self.bnm.get_or_insert_with(|| Bnm::new(cells)).find_path(self.model, a, b, potential);
+                match found.status {
+                    BnmStatus::Reached => Ok(found.cells),
+                    BnmStatus::Failed(why) => Err(format!("bnm failed: {why}")),
+                }
+            }
+        }
+    }
+
+    /// Plans and enhances the segment from goal `from` to goal `to`.
+    pub fn segment(&mut self, settings: &TourSettings, goals: &[Cell], from: usize, to: usize, timings: &mut Timings) -> Segment {
+        let (a, b) = (goals[from], goals[to]);
+        let t = Instant::now();
+        let mut planner = settings.planner;
+        let mut status = SegmentStatus::Ok;
+        let mut message = String::new();
+        let mut raw = self.run(planner, settings.potential, a, b);
+        if let (Err(why), Some(fallback)) = (&raw, settings.fallback.filter(|&f| f != planner)) {
+            message = format!("{why}; re-planned by {}", fallback.name());
+            planner = fallback;
+            status = SegmentStatus::Fallback;
+            raw = self.run(fallback, settings.potential, a, b);
+        }
+        timings.paths_ms += ms(t);
+        let mut segment = Segment {
+            from: a.centre(),
+            to: b.centre(),
+            to_goal: Some(to),
+            planner: planner.name().to_string(),
+            status,
+            message,
+            initial_path: None,
+            path: Vec::new(),
+            length: 0.0,
+        };
+        match raw {
+            Ok(cells) => {
+                let t = Instant::now();
+                let initial: Vec<Point> = cells.iter().map(|c| c.centre()).collect();
+                segment.path = match settings.enhance {
+                    Enhance::Pem => enhance(self.model, &initial),
+                    Enhance::None => initial.clone(),
+                };
+                if settings.enhance != Enhance::None || planner == Planner::Bnm {
+                    segment.initial_path = Some(initial);
+                }
+                segment.length = polyline_length(&segment.path);
+                timings.enhance_ms += ms(t);
+            }
+            Err(why) => {
+                segment.status = SegmentStatus::Failed;
+                segment.message = format!("{}{why} (from goal {from} at ({}, {}) to goal {to} at ({}, {}))",
+                    if segment.message.is_empty() { String::new() } else { format!("{}; ", segment.message) }, a.x, a.y, b.x, b.y);
+            }
+        }
+        segment
+    }
 }
 
 /// Milliseconds since `t`.
 pub fn ms(t: Instant) -> f64 {
     t.elapsed().as_secs_f64() * 1e3
 }
-

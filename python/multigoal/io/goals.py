@@ -6,7 +6,7 @@ format from the file's suffix (case-insensitive) and returns an int64 array of s
 ``.csv`` / ``.txt``
     One goal ``x,y`` per line (values may also be separated by blanks instead of a comma;
     whitespace around values is allowed). ``#`` starts a comment; blank lines are ignored.
-    The first line may be a header such as ``x,y`` (a line none of whose fields is a number).
+    The first line may be a header such as ``x,y`` (every field a name starting with a letter).
 
 ``.json``
     ``[[x, y], ...]``, ``{"goals": [[x, y], ...]}`` (other keys ignored), or
@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 from collections.abc import Iterable, Iterator
 from numbers import Integral, Real
 from os import PathLike
@@ -46,6 +47,8 @@ StrPath = str | PathLike[str]
 
 _SCEN_COLUMNS = ("goal", "start", "both")
 _INT64_MAX = 2**63 - 1
+#: A field of a CSV header line: a name such as ``x``, ``goal_y`` or ``Column 1``.
+_HEADER_FIELD = re.compile(r"[A-Za-z_][\w .-]*")
 
 
 class ScenProblem(NamedTuple):
@@ -237,15 +240,16 @@ def _csv_pairs(path: Path) -> Iterator[tuple[Real, Real]]:
             continue
         fields = [f.strip() for f in content.split(",")] if "," in content else content.split()
         numbers = [_number(f) for f in fields]
-        if first and all(n is None for n in numbers):
+        if first and all(_HEADER_FIELD.fullmatch(f) for f in fields):
             first = False
             continue  # header
         first = False
         if len(fields) != 2:
             raise GoalFormatError(f"expected 2 values 'x,y', got {len(fields)}: {content!r}", path=path, line=line_no)
-        for field, number in zip(fields, numbers):
+        for field, number in zip(fields, numbers, strict=True):
             if number is None:
-                raise GoalFormatError(f"{field!r} is not a number", path=path, line=line_no)
+                problem = "empty value" if not field else f"{field!r} is not a number"
+                raise GoalFormatError(f"{problem} in {content!r}", path=path, line=line_no)
         x, y = numbers
         where = _where(path, line_no)
         yield _cell(x, index, (x, y), where), _cell(y, index, (x, y), where)

@@ -4,7 +4,8 @@
 
 ``.map`` -- MovingAI benchmark map (:func:`load_movingai_map`)
     A header of the lines ``type <anything>``, ``height H`` and ``width W`` (in any order, each
-    exactly once, blank lines allowed), then a line ``map``, then ``H`` rows of ``W`` characters.
+    exactly once, keywords case-insensitive, blank lines allowed), then a line ``map``, then ``H``
+    rows of exactly ``W`` characters.
     The file is read byte by byte: each byte of a row is one cell. ``.``, ``G`` and ``S`` are
     passable; every other character (``@``, ``O``, ``T`` tree, ``W`` water, anything else) is
     blocked. Row 0 is the first row after ``map``; column ``x`` is the ``x``-th character.
