@@ -55,7 +55,7 @@ def test_no_path_is_a_status(corridor):
     blocked[2, 4] = True  # close the gap
     grid = multigoal.OccupancyGrid(blocked)
     result = multigoal.find_path(grid, (0, 0), (8, 4))
-    assert result.status == "no_path"
+    assert result.status == "failed" and "no path" in result.message
     assert len(result.path) == 0
 
 

@@ -24,7 +24,7 @@ def _tour_length_oracle(grid, goals, order):
 
 def test_plan_is_valid_and_consistent(arena):
     goals = multigoal.random_goals(arena, 10, seed=3)
-    plan = multigoal.plan(arena, goals, seed=3)
+    plan = multigoal.plan(arena, goals, seed=3, order="nearest", planner="astar", enhance="none")
     assert plan.status == "ok"
     report = multigoal.check(arena, plan)
     assert report.valid, [str(p) for p in report.problems]
@@ -125,7 +125,7 @@ def test_small_tours_are_checked_against_brute_force():
     rng = np.random.default_rng(0)
     for _ in range(5):
         goals = multigoal.random_goals(grid, 6, seed=int(rng.integers(1 << 30)))
-        plan = multigoal.plan(grid, goals)
+        plan = multigoal.plan(grid, goals, planner="astar", enhance="none")
         best = min(_tour_length_oracle(grid, goals.tolist(), [0, *p]) for p in itertools.permutations(range(1, 6)))
         # nearest neighbour is a heuristic: it is never better than the optimum
         assert plan.length >= best - 1e-9

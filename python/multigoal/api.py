@@ -13,16 +13,26 @@ from .exceptions import InvalidParameterError
 from .grid import OccupancyGrid
 from .plan import MapInfo, Plan, RobotPlan, Segment
 
-__all__ = ["ORDERS", "PLANNERS", "ENHANCERS", "PathResult", "find_path", "plan", "random_goals"]
+__all__ = ["ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "ORDERS", "PLANNERS", "POTENTIALS", "PathResult", "find_path",
+           "plan", "random_goals"]
 
-#: Goal orderings: ``given`` keeps the input order, ``nearest`` is nearest-neighbour on
-#: straight-line distances from goal 0.
-ORDERS = ("nearest", "given")
-#: Segment planners: ``astar`` is A* on the 8-connected grid of free cell centres (optimal there).
-PLANNERS = ("astar",)
-#: Path enhancement: ``none`` keeps the planner's path.
-ENHANCERS = ("none",)
+#: Goal orderings: ``ga`` the paper's genetic algorithm on straight-line distances, ``nearest``
+#: nearest-neighbour from goal 0, ``given`` the input order.
+ORDERS = ("ga", "nearest", "given")
+#: Segment planners: ``bnm`` the paper's Boundary Node Method, ``astar`` A* on the 8-connected
+#: grid of free cell centres (optimal there).
+PLANNERS = ("bnm", "astar")
+#: Path enhancement: ``pem`` the paper's Path Enhancement Method, ``none`` keeps the path.
+ENHANCERS = ("pem", "none")
+#: BNM potentials: ``paper`` E = d_p + w * d_l (default), ``euclidean`` E = d_p, ``literal`` the
+#: printed Eq. 2-3 (kept for comparison: it has local minima in free space).
+POTENTIALS = ("paper", "euclidean", "literal")
+#: Planner that re-plans a failed segment; ``none`` leaves it failed.
+FALLBACKS = ("astar", "none")
 MODES = ("visit-all", "split")
+#: The genetic algorithm's defaults (keys of the ``ga`` option).
+GA_DEFAULTS = {"population": 60, "generations": 600, "stall": 150, "tournament": 3, "elitism": 2,
+               "crossover": 0.9, "mutation": 0.4}
 
 
 def _choice(name: str, value: Any, allowed: tuple[str, ...]) -> str:
@@ -51,10 +61,27 @@ def _seed(seed: Any) -> int:
     return int(seed)
 
 
-def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = "nearest", planner: str = "astar",
-         enhance: str = "none", clearance: float = 0.5, seed: int = 0, robots: int = 1, mode: str = "visit-all",
-         robot_radius: float | None = None) -> Plan:
-    """Plan a shortest collision-free closed tour through ``goals``.
+def _settings(*, order: str, planner: str, enhance: str, clearance: float, seed: Any, potential: str,
+              potential_weight: float, fallback: str, ga: dict[str, Any] | None) -> dict[str, Any]:
+    unknown = set(ga or {}) - set(GA_DEFAULTS)
+    if unknown:
+        raise InvalidParameterError(f"unknown GA option(s) {sorted(unknown)} (known: {', '.join(GA_DEFAULTS)})",
+                                    name="ga", value=ga)
+    settings = {"order": _choice("order", order, ORDERS), "planner": _choice("planner", planner, PLANNERS),
+                "enhance": _choice("enhance", enhance, ENHANCERS), "clearance": float(clearance),
+                "potential": _choice("potential", potential, POTENTIALS), "potential_weight": float(potential_weight),
+                "fallback": _choice("fallback", fallback, FALLBACKS), "seed": _seed(seed)}
+    for key, default in GA_DEFAULTS.items():
+        settings[f"ga_{key}"] = (ga or {}).get(key, default)
+    return settings
+
+
+def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = "ga", planner: str = "bnm",
+         enhance: str = "pem", clearance: float = 0.5, seed: int = 0, robots: int = 1, mode: str = "visit-all",
+         robot_radius: float | None = None, potential: str = "paper", potential_weight: float = 0.5,
+         fallback: str = "astar", ga: dict[str, Any] | None = None) -> Plan:
+    """Plan a shortest collision-free closed tour through ``goals``. The defaults are the
+    paper's pipeline: GA ordering, Boundary Node Method, Path Enhancement Method.
 
     :param grid: an :class:`OccupancyGrid` or a map file.
     :param goals: ``(n, 2)`` array-like of cells ``(x, y)``, or a goal file (CSV, JSON, ``.scen``).
@@ -67,22 +94,24 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = 
     :param robots: number of robots (only 1 is available in this version).
     :param mode: ``visit-all`` or ``split`` (the same for one robot).
     :param robot_radius: robot radius in cells, recorded in the plan (default: the clearance).
+    :param potential: BNM potential, one of :data:`POTENTIALS`; ``potential_weight`` is its w.
+    :param fallback: planner for segments the BNM cannot plan (status ``fallback``), or ``none``.
+    :param ga: overrides of :data:`GA_DEFAULTS`.
     :returns: the :class:`Plan`; a segment that could not be planned has status ``failed``.
     :raises InvalidGoalError: for a goal off the map, in or too close to an obstacle, duplicated,
         unreachable from the others, or fewer than 2 goals.
     :raises InvalidParameterError: for an unknown method name or an out-of-range number.
     """
     g = _as_grid(grid)
-    pts = _as_goals(goals)
-    settings = {"order": _choice("order", order, ORDERS), "planner": _choice("planner", planner, PLANNERS),
-                "enhance": _choice("enhance", enhance, ENHANCERS), "clearance": float(clearance),
-                "robot_radius": float(clearance if robot_radius is None else robot_radius),
-                "mode": _choice("mode", mode, MODES), "seed": _seed(seed), "robots": int(robots)}
+    pts = np.ascontiguousarray(_as_goals(goals), dtype=np.int64).reshape(-1, 2)
+    settings = _settings(order=order, planner=planner, enhance=enhance, clearance=clearance, seed=seed,
+                         potential=potential, potential_weight=potential_weight, fallback=fallback, ga=ga)
+    settings.update(robot_radius=float(clearance if robot_radius is None else robot_radius),
+                    mode=_choice("mode", mode, MODES), robots=int(robots))
     if robots != 1:
         raise InvalidParameterError(f"robots={robots}: only single-robot planning is available in this version",
                                     name="robots", value=robots)
-    raw = _core.plan_tour(g.model(clearance), pts, settings["order"], settings["planner"], settings["enhance"],
-                          settings["seed"])
+    raw = _core.plan_tour(g.model(clearance), pts, settings)
     return _plan_from_core(g, pts, settings, raw)
 
 
@@ -102,13 +131,16 @@ def _plan_from_core(grid: OccupancyGrid, goals: np.ndarray, settings: dict[str, 
 
 @dataclass(frozen=True)
 class PathResult:
-    """A point-to-point path: ``status`` is ``ok`` or ``no_path``; ``path`` a ``(k, 2)`` array."""
+    """A point-to-point path. ``status`` is ``ok``, ``fallback`` (the planner failed and the
+    fallback planned it) or ``failed`` (no path: ``path`` is empty and ``message`` says why);
+    ``path`` and ``initial_path`` (before enhancement) are ``(k, 2)`` arrays."""
 
     status: str
     path: np.ndarray
     length: float
     planner: str
-    expanded: int
+    message: str = ""
+    initial_path: np.ndarray | None = None
 
 
 def _cell(name: str, value: Any) -> tuple[int, int]:
@@ -120,16 +152,20 @@ def _cell(name: str, value: Any) -> tuple[int, int]:
 
 
 def find_path(grid: OccupancyGrid | str | PathLike[str], start: Any, goal: Any, *, planner: str = "astar",
-              clearance: float = 0.5) -> PathResult:
-    """Shortest path between two cells with the given planner.
+              enhance: str = "none", clearance: float = 0.5, potential: str = "paper", potential_weight: float = 0.5,
+              fallback: str = "none") -> PathResult:
+    """The path between two cells with the given planner (and enhancement).
 
     :raises InvalidPointError: if start or goal is off the map or not free at the clearance.
+    :raises InvalidParameterError: for an unknown method name.
     """
     g = _as_grid(grid)
-    name = _choice("planner", planner, PLANNERS)
-    raw = _core.find_path(g.model(clearance), _cell("start", start), _cell("goal", goal), name)
-    return PathResult(status=raw["status"], path=raw["path"], length=raw["length"], planner=name,
-                      expanded=raw["expanded"])
+    settings = _settings(order="given", planner=planner, enhance=enhance, clearance=clearance, seed=0,
+                         potential=potential, potential_weight=potential_weight, fallback=fallback, ga=None)
+    raw = _core.find_path(g.model(clearance), _cell("start", start), _cell("goal", goal), settings)
+    ok = raw["status"] != "failed"
+    return PathResult(status=raw["status"], path=raw["path"], length=raw["length"] if ok else float("nan"),
+                      planner=raw["planner"], message=raw["message"], initial_path=raw["initial_path"])
 
 
 def random_goals(grid: OccupancyGrid | str | PathLike[str], count: int, *, clearance: float = 0.5,

@@ -75,7 +75,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
     else:
         goals = random_goals(grid, args.random_goals, clearance=args.clearance, seed=args.seed)
     result = make_plan(grid, goals, order=args.order, planner=args.planner, enhance=args.enhance,
-                       clearance=args.clearance, seed=args.seed)
+                       clearance=args.clearance, seed=args.seed, potential=args.potential,
+                       potential_weight=args.potential_weight, fallback=args.fallback)
     out = result.to_json(Path(args.out) / "plan.json")
     print(f"{_summary(result)}\nwrote {out}")
     return EXIT_OK if result.status == "ok" else EXIT_PARTIAL
@@ -84,17 +85,21 @@ def cmd_plan(args: argparse.Namespace) -> int:
 def cmd_path(args: argparse.Namespace) -> int:
     from .api import find_path
 
-    result = find_path(_load(args), args.start, args.goal, planner=args.planner, clearance=args.clearance)
+    result = find_path(_load(args), args.start, args.goal, planner=args.planner, enhance=args.enhance,
+                       clearance=args.clearance, potential=args.potential, potential_weight=args.potential_weight,
+                       fallback=args.fallback)
+    found = result.status != "failed"
     if args.json:
-        print(json.dumps({"status": result.status, "planner": result.planner,
-                          "length": None if result.status != "ok" else result.length, "expanded": result.expanded,
-                          "path": result.path.tolist()}))
-    elif result.status == "ok":
-        print(f"{result.planner}: length {result.length:.5f} cells, {len(result.path)} points, "
-              f"{result.expanded} expanded")
+        initial = None if result.initial_path is None else result.initial_path.tolist()
+        print(json.dumps({"status": result.status, "planner": result.planner, "message": result.message,
+                          "length": result.length if found else None, "path": result.path.tolist(),
+                          "initial_path": initial}))
+    elif found:
+        note = f" ({result.message})" if result.message else ""
+        print(f"{result.planner}: length {result.length:.5f} cells, {len(result.path)} points{note}")
     else:
-        print(f"{result.planner}: no path from {args.start} to {args.goal}")
-    return EXIT_OK if result.status == "ok" else EXIT_PARTIAL
+        print(f"no path from {args.start} to {args.goal}: {result.message}")
+    return EXIT_OK if found else EXIT_PARTIAL
 
 
 def cmd_check(args: argparse.Namespace) -> int:
@@ -134,8 +139,20 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return EXIT_OK if ok else EXIT_PARTIAL
 
 
+def _add_planner(p: argparse.ArgumentParser, *, planner: str, enhance: str, fallback: str) -> None:
+    from .api import ENHANCERS, FALLBACKS, PLANNERS, POTENTIALS
+
+    p.add_argument("--planner", choices=PLANNERS, default=planner, help=f"segment planner (default {planner})")
+    p.add_argument("--enhance", choices=ENHANCERS, default=enhance, help=f"path enhancement (default {enhance})")
+    p.add_argument("--potential", choices=POTENTIALS, default="paper", help="BNM potential (default paper)")
+    p.add_argument("--potential-weight", type=float, default=0.5, help="w of the paper potential (default 0.5)")
+    p.add_argument("--fallback", choices=FALLBACKS, default=fallback,
+                   help=f"planner for segments the BNM cannot plan (default {fallback})")
+    p.add_argument("--clearance", type=float, default=0.5, help="cells kept from obstacles (default 0.5)")
+
+
 def _build_parser() -> argparse.ArgumentParser:
-    from .api import ENHANCERS, ORDERS, PLANNERS
+    from .api import ORDERS
 
     parser = _Parser(prog="multigoal", description="Shortest collision-free multi-goal tours on occupancy grids.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -146,10 +163,8 @@ def _build_parser() -> argparse.ArgumentParser:
     src.add_argument("--goals", help="goal file: CSV (x,y per line), JSON, or MovingAI .scen")
     src.add_argument("--random-goals", type=int, metavar="N", help="N random free, mutually reachable goals")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--clearance", type=float, default=0.5, help="cells kept from obstacles (default 0.5)")
-    p.add_argument("--order", choices=ORDERS, default="nearest")
-    p.add_argument("--planner", choices=PLANNERS, default="astar")
-    p.add_argument("--enhance", choices=ENHANCERS, default="none")
+    p.add_argument("--order", choices=ORDERS, default="ga", help="goal ordering (default ga)")
+    _add_planner(p, planner="bnm", enhance="pem", fallback="astar")
     p.add_argument("--out", default=".", help="output folder (default: current)")
     p.set_defaults(func=cmd_plan)
 
@@ -157,8 +172,7 @@ def _build_parser() -> argparse.ArgumentParser:
     _add_map(p)
     p.add_argument("--from", dest="start", type=_xy, required=True, metavar="X,Y")
     p.add_argument("--to", dest="goal", type=_xy, required=True, metavar="X,Y")
-    p.add_argument("--planner", choices=PLANNERS, default="astar")
-    p.add_argument("--clearance", type=float, default=0.5)
+    _add_planner(p, planner="astar", enhance="none", fallback="none")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_path)
 

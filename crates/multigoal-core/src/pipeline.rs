@@ -206,6 +206,9 @@ impl<'m> SegmentPlanners<'m> {
     }
 
     /// Runs one planner from `a` to `b`.
+    ///
+    /// # Errors
+    /// Why the planner found no path (a status for the segment, not a failure of the call).
     pub fn run(&mut self, planner: Planner, potential: PotentialKind, a: Cell, b: Cell) -> Raw {
         let cells = self.model.grid().cell_count();
         match planner {

@@ -10,6 +10,7 @@ mod goals;
 mod grid;
 mod plan;
 mod search;
+mod settings;
 mod verify;
 
 use pyo3::prelude::*;

@@ -1,6 +1,6 @@
 //! `plan_tour`: the multi-goal pipeline; plans become plain dicts with numpy paths.
 
-use multigoal_core::pipeline::{plan_tour as core_plan_tour, Enhance, Order, Planner, TourSettings};
+use multigoal_core::pipeline::plan_tour as core_plan_tour;
 use multigoal_core::solution::{RobotPlan, Segment, TourPlan};
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
@@ -9,18 +9,15 @@ use pyo3::types::{PyDict, PyList};
 use crate::convert::{array_to_cells, points_to_array};
 use crate::errors::run;
 use crate::grid::PyCollisionModel;
+use crate::settings::tour_settings;
 
-/// Plans a closed single-robot tour through `goals` ((n, 2) int64).
+/// Plans a closed single-robot tour through `goals` ((n, 2) int64) with the settings dict.
 #[pyfunction]
-#[pyo3(signature = (model, goals, order = "nearest", planner = "astar", enhance = "none", seed = 0))]
-pub fn plan_tour<'py>(py: Python<'py>, model: &PyCollisionModel, goals: PyReadonlyArray2<'_, i64>, order: &str, planner: &str, enhance: &str, seed: u64) -> PyResult<Bound<'py, PyDict>> {
+pub fn plan_tour<'py>(py: Python<'py>, model: &PyCollisionModel, goals: PyReadonlyArray2<'_, i64>, settings: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
     let m = model.inner.clone();
     let cells = array_to_cells(&goals);
-    let names = (order.to_string(), planner.to_string(), enhance.to_string());
-    let plan = run(py, move || {
-        let settings = TourSettings { order: Order::parse(&names.0)?, planner: Planner::parse(&names.1)?, enhance: Enhance::parse(&names.2)?, seed };
-        core_plan_tour(&m, &cells, &settings)
-    })?;
+    let parsed = tour_settings(settings)?;
+    let plan = run(py, move || core_plan_tour(&m, &cells, &parsed?))?;
     plan_to_dict(py, &plan)
 }
 
@@ -56,7 +53,8 @@ fn robot_to_dict<'py>(py: Python<'py>, robot: &RobotPlan) -> PyResult<Bound<'py,
     Ok(out)
 }
 
-fn segment_to_dict<'py>(py: Python<'py>, s: &Segment) -> PyResult<Bound<'py, PyDict>> {
+/// A segment as a dict with numpy paths.
+pub fn segment_to_dict<'py>(py: Python<'py>, s: &Segment) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     out.set_item("from", (s.from.x, s.from.y))?;
     out.set_item("to", (s.to.x, s.to.y))?;

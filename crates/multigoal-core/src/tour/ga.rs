@@ -212,7 +212,7 @@ mod tests {
             assert_eq!(sorted, (0..n).collect::<Vec<_>>());
             assert_eq!(tour[0], 0);
             let opt = brute_force(n, &dist);
-            assert!((tour_length(&tour, &dist) - opt).abs() < 1e-9, "trial {trial}: n={n} {} vs {opt}", tour_length(&tour, &dist));
+            assert!((tour_length(&tour, dist) - opt).abs() < 1e-9, "trial {trial}: n={n} {} vs {opt}", tour_length(&tour, dist));
         }
     }
 

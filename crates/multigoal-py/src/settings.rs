@@ -1,0 +1,46 @@
+//! Planner settings from a Python dict (keys as in the plan file's `settings`).
+
+use multigoal_core::pipeline::{parse_potential, Enhance, Order, Planner, TourSettings};
+use multigoal_core::tour::ga::GaSettings;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str, default: T) -> PyResult<T> {
+    match d.get_item(key)? {
+        Some(v) if !v.is_none() => v.extract::<T>().map_err(Into::into),
+        _ => Ok(default),
+    }
+}
+
+/// Reads the settings; missing keys take the paper's defaults. Errors of unknown names come
+/// back as core errors so that they map onto `InvalidParameterError` like every other.
+pub fn tour_settings(d: &Bound<'_, PyDict>) -> PyResult<multigoal_core::Result<TourSettings>> {
+    let base = TourSettings::default();
+    let ga = GaSettings {
+        population: get(d, "ga_population", base.ga.population)?,
+        generations: get(d, "ga_generations", base.ga.generations)?,
+        stall: get(d, "ga_stall", base.ga.stall)?,
+        tournament: get(d, "ga_tournament", base.ga.tournament)?,
+        elitism: get(d, "ga_elitism", base.ga.elitism)?,
+        crossover_rate: get(d, "ga_crossover", base.ga.crossover_rate)?,
+        mutation_rate: get(d, "ga_mutation", base.ga.mutation_rate)?,
+    };
+    let order = get(d, "order", "ga".to_string())?;
+    let planner = get(d, "planner", "bnm".to_string())?;
+    let enhance = get(d, "enhance", "pem".to_string())?;
+    let potential = get(d, "potential", "paper".to_string())?;
+    let weight = get(d, "potential_weight", 0.5)?;
+    let fallback = get(d, "fallback", "astar".to_string())?;
+    let seed = get(d, "seed", 0u64)?;
+    Ok((|| {
+        Ok(TourSettings {
+            order: Order::parse(&order)?,
+            planner: Planner::parse(&planner)?,
+            enhance: Enhance::parse(&enhance)?,
+            potential: parse_potential(&potential, weight)?,
+            fallback: if fallback == "none" { None } else { Some(Planner::parse(&fallback)?) },
+            ga,
+            seed,
+        })
+    })())
+}
