@@ -4,8 +4,8 @@ Coordinates everywhere: cell ``(x, y)`` is column ``x``, row ``y``, 0-based, row
 distances in cells. See the README for the collision model.
 """
 
-from .api import (ENHANCERS, FALLBACKS, GA_DEFAULTS, ORDERS, PLANNERS, POTENTIALS, PathResult, find_path, plan,
-                  random_goals)
+from .api import (ENHANCERS, FALLBACKS, GA_DEFAULTS, ORDERS, PLANNERS, POTENTIALS, PathResult, find_path,
+                  order_goals, plan, random_goals)
 from .check import CheckProblem, CheckReport, check
 from .exceptions import (GoalFormatError, InternalError, InvalidGoalError, InvalidParameterError, InvalidPointError,
                          MapFileNotFoundError, MapFormatError, MapSizeError, MultigoalError, PlanFormatError)
@@ -19,5 +19,5 @@ __all__ = [
     "CheckProblem", "CheckReport", "GoalFormatError", "InternalError", "InvalidGoalError", "InvalidParameterError",
     "InvalidPointError", "MapFileNotFoundError", "MapFormatError", "MapSizeError", "MapInfo", "MultigoalError",
     "OccupancyGrid", "PathResult", "Plan", "PlanFormatError", "RobotPlan", "Segment",
-    "check", "find_path", "plan", "random_goals",
+    "check", "find_path", "order_goals", "plan", "random_goals",
 ]

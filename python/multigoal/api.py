@@ -14,7 +14,7 @@ from .grid import OccupancyGrid
 from .plan import MapInfo, Plan, RobotPlan, Segment
 
 __all__ = ["ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "ORDERS", "PLANNERS", "POTENTIALS", "PathResult", "find_path",
-           "plan", "random_goals"]
+           "order_goals", "plan", "random_goals"]
 
 #: Goal orderings: ``ga`` the paper's genetic algorithm on straight-line distances, ``nearest``
 #: nearest-neighbour from goal 0, ``given`` the input order.
@@ -166,6 +166,20 @@ def find_path(grid: OccupancyGrid | str | PathLike[str], start: Any, goal: Any, 
     ok = raw["status"] != "failed"
     return PathResult(status=raw["status"], path=raw["path"], length=raw["length"] if ok else float("nan"),
                       planner=raw["planner"], message=raw["message"], initial_path=raw["initial_path"])
+
+
+def order_goals(points: Any, *, order: str = "ga", seed: int = 0, ga: dict[str, Any] | None = None) -> list[int]:
+    """The visiting order of ``points`` ((n, 2) array-like, any real coordinates) as a closed
+    tour from point 0 on straight-line distances (obstacles ignored, as in the paper).
+
+    :raises InvalidParameterError: for an unknown method or bad GA options.
+    """
+    pts = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 2))
+    if not np.all(np.isfinite(pts)):
+        raise InvalidParameterError("points must be finite numbers", name="points", value=None)
+    settings = _settings(order=order, planner="astar", enhance="none", clearance=0.0, seed=seed, potential="paper",
+                         potential_weight=0.5, fallback="none", ga=ga)
+    return list(_core.order_tour(pts, settings))
 
 
 def random_goals(grid: OccupancyGrid | str | PathLike[str], count: int, *, clearance: float = 0.5,

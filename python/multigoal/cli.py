@@ -132,11 +132,13 @@ def cmd_info(args: argparse.Namespace) -> int:
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
-    from .demo import run_demo
+    from .demo import format_table, run_demo
 
-    ok, lines = run_demo(Path(args.out))
-    print("\n".join(lines))
-    return EXIT_OK if ok else EXIT_PARTIAL
+    out = Path(args.out)
+    rows = run_demo(out, seed=args.seed, pictures=not args.no_pictures)
+    print("\n".join(format_table(rows)))
+    print(f"wrote {len(rows)} plans{'' if args.no_pictures else ' and pictures'} under {out}/")
+    return EXIT_OK if all(r.valid for r in rows) else EXIT_PARTIAL
 
 
 def _add_planner(p: argparse.ArgumentParser, *, planner: str, enhance: str, fallback: str) -> None:
@@ -188,8 +190,10 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_info)
 
-    p = sub.add_parser("demo", help="run the bundled demonstration scenario")
+    p = sub.add_parser("demo", help="the paper's scenarios on the bundled workspaces: plans, pictures, a table")
     p.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--no-pictures", action="store_true", help="skip the pictures (no matplotlib needed)")
     p.set_defaults(func=cmd_demo)
     return parser
 

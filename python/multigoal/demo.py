@@ -1,25 +1,84 @@
-"""``multigoal demo``: the main job on bundled data."""
+"""``multigoal demo``: the paper's single-robot scenarios on the bundled workspaces.
+
+Each of the three 67x109 environments with 20 random goals (Figures 9-11 of the paper), and
+the three Table 2 goal sets on the 48x44 workspace, planned with the paper's pipeline
+(GA ordering, BNM, PEM), checked by the independent checker, written as ``plan.json`` plus a
+picture like Figure 9.
+"""
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
+
+import numpy as np
 
 from . import data
 from .api import plan, random_goals
 from .check import check
+from .environments import TABLE2_SCENARIOS, table2_goals
+from .plan import Plan
 
-__all__ = ["run_demo"]
+__all__ = ["DemoRow", "demo_scenarios", "initial_length", "run_demo"]
 
 
-def run_demo(out: Path, *, goals: int = 10, seed: int = 0) -> tuple[bool, list[str]]:
-    """Plan a tour over ``goals`` random goals of the bundled arena map, check it and write
-    ``out/plan.json``. Returns whether everything is valid and the lines of a summary."""
-    grid = data.load("arena.map")
-    targets = random_goals(grid, goals, seed=seed)
-    result = plan(grid, targets, seed=seed)
-    report = check(grid, result)
-    written = result.to_json(out / "plan.json")
-    lines = [f"arena.map ({grid.width}x{grid.height}), {goals} goals: status {result.status}, "
-             f"length {result.length:.3f} cells, {result.timings_ms['total']:.2f} ms, "
-             f"check {'valid' if report.valid else 'INVALID'}", f"wrote {written}"]
-    return report.valid and result.status == "ok", lines
+@dataclass(frozen=True)
+class DemoRow:
+    """One line of the demo's table."""
+
+    name: str
+    goals: int
+    ifp_length: float
+    pem_length: float
+    time_ms: float
+    fallbacks: int
+    valid: bool
+    plan_file: Path
+    picture: Path | None
+
+
+def initial_length(result: Plan) -> float:
+    """Total length of the initial feasible paths (the BNM's visited cells) of a plan."""
+    total = 0.0
+    for seg in result.segments:
+        pts = seg.initial_path if seg.initial_path is not None else seg.path
+        if len(pts) > 1:
+            total += float(np.hypot(*np.diff(pts, axis=0).T).sum())
+    return total
+
+
+def demo_scenarios(seed: int = 0) -> list[tuple[str, str, np.ndarray | None]]:
+    """(scenario name, bundled map, goals or None for 20 random goals)."""
+    out: list[tuple[str, str, np.ndarray | None]] = [(f"env{k}-20-goals", f"paper-env{k}.map", None) for k in (1, 2, 3)]
+    out += [(f"table2-{s}", "paper-48x44.map", table2_goals(s)) for s in TABLE2_SCENARIOS]
+    return out
+
+
+def run_demo(out: Path, *, seed: int = 0, pictures: bool = True) -> list[DemoRow]:
+    """Plan, check and write every demo scenario under ``out/<scenario>/``."""
+    rows = []
+    for name, map_name, goals in demo_scenarios(seed):
+        grid = data.load(map_name)
+        targets = random_goals(grid, 20, seed=seed) if goals is None else goals
+        result = plan(grid, targets, seed=seed)
+        report = check(grid, result)
+        folder = out / name
+        plan_file = result.to_json(folder / "plan.json")
+        picture = None
+        if pictures:
+            from .plot import plot_plan, save_figure
+
+            picture = save_figure(plot_plan(grid, result, title=f"{name} ({map_name})"), folder / "plan.png")
+        rows.append(DemoRow(name, len(targets), initial_length(result), result.length,
+                            result.timings_ms["total"], result.count("fallback"), report.valid, plan_file, picture))
+    return rows
+
+
+def format_table(rows: list[DemoRow]) -> list[str]:
+    """The demo's table as text lines."""
+    lines = [f"{'scenario':<16} {'goals':>5} {'IFP length':>11} {'PEM length':>11} {'time ms':>8} {'fallback':>8}  check",
+             "-" * 72]
+    for r in rows:
+        lines.append(f"{r.name:<16} {r.goals:>5} {r.ifp_length:>11.2f} {r.pem_length:>11.2f} {r.time_ms:>8.2f} "
+                     f"{r.fallbacks:>8}  {'valid' if r.valid else 'INVALID'}")
+    return lines

@@ -155,11 +155,20 @@ impl Default for TourSettings {
 /// # Errors
 /// Invalid GA settings.
 pub fn order_goals(goals: &[Cell], settings: &TourSettings) -> Result<Vec<usize>> {
-    let dist = |a: usize, b: usize| goals[a].centre().distance(goals[b].centre());
+    let points: Vec<Point> = goals.iter().map(|g| g.centre()).collect();
+    order_points(&points, settings)
+}
+
+/// The order of arbitrary points on straight-line distances (a closed tour from point 0).
+///
+/// # Errors
+/// Invalid GA settings.
+pub fn order_points(points: &[Point], settings: &TourSettings) -> Result<Vec<usize>> {
+    let dist = |a: usize, b: usize| points[a].distance(points[b]);
     Ok(match settings.order {
-        Order::Given => (0..goals.len()).collect(),
-        Order::Nearest => nearest_neighbour(goals.len(), dist),
-        Order::Ga => ga_tour(goals.len(), &dist, &settings.ga, settings.seed)?,
+        Order::Given => (0..points.len()).collect(),
+        Order::Nearest => nearest_neighbour(points.len(), dist),
+        Order::Ga => ga_tour(points.len(), &dist, &settings.ga, settings.seed)?,
     })
 }
 

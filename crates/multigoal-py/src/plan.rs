@@ -1,12 +1,12 @@
 //! `plan_tour`: the multi-goal pipeline; plans become plain dicts with numpy paths.
 
-use multigoal_core::pipeline::plan_tour as core_plan_tour;
+use multigoal_core::pipeline::{order_points, plan_tour as core_plan_tour};
 use multigoal_core::solution::{RobotPlan, Segment, TourPlan};
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{array_to_cells, points_to_array};
+use crate::convert::{array_to_cells, array_to_points, points_to_array};
 use crate::errors::run;
 use crate::grid::PyCollisionModel;
 use crate::settings::tour_settings;
@@ -19,6 +19,15 @@ pub fn plan_tour<'py>(py: Python<'py>, model: &PyCollisionModel, goals: PyReadon
     let parsed = tour_settings(settings)?;
     let plan = run(py, move || core_plan_tour(&m, &cells, &parsed?))?;
     plan_to_dict(py, &plan)
+}
+
+/// A closed tour from point 0 over `points` ((n, 2) float64) on straight-line distances,
+/// by the settings' `order` (and GA parameters).
+#[pyfunction]
+pub fn order_tour(py: Python<'_>, points: PyReadonlyArray2<'_, f64>, settings: &Bound<'_, PyDict>) -> PyResult<Vec<usize>> {
+    let pts = array_to_points(&points);
+    let parsed = tour_settings(settings)?;
+    run(py, move || order_points(&pts, &parsed?))
 }
 
 fn plan_to_dict<'py>(py: Python<'py>, plan: &TourPlan) -> PyResult<Bound<'py, PyDict>> {

@@ -65,36 +65,49 @@ impl GaSettings {
     }
 }
 
-/// A tour with its length.
-#[derive(Debug, Clone)]
-struct Individual {
+/// The population: `size` chromosomes of `m` genes each, stored flat, with their lengths.
+struct Population {
     genes: Vec<usize>,
-    length: f64,
+    lengths: Vec<f64>,
+    m: usize,
 }
 
-fn length_of(genes: &[usize], dist: &dyn Fn(usize, usize) -> f64) -> f64 {
-    let Some((&first, &last)) = genes.first().zip(genes.last()) else { return 0.0 };
-    dist(0, first) + genes.windows(2).map(|w| dist(w[0], w[1])).sum::<f64>() + dist(last, 0)
+impl Population {
+    fn chromosome(&self, i: usize) -> &[usize] {
+        &self.genes[i * self.m..(i + 1) * self.m]
+    }
+
+    /// Indices sorted by length, shortest first.
+    fn ranking(&self) -> Vec<usize> {
+        let mut idx: Vec<usize> = (0..self.lengths.len()).collect();
+        idx.sort_by(|&a, &b| self.lengths[a].total_cmp(&self.lengths[b]).then(a.cmp(&b)));
+        idx
+    }
 }
 
-/// Order crossover: a slice of `a` stays in place, the rest is filled in `b`'s order.
-fn order_crossover(a: &[usize], b: &[usize], rng: &mut ChaCha8Rng, n_goals: usize) -> Vec<usize> {
+/// Closed-tour length of a chromosome (goal 0 fixed first) on the distance matrix.
+fn length_of(genes: &[usize], d: &[f64], n: usize) -> f64 {
+    let (Some(&first), Some(&last)) = (genes.first(), genes.last()) else { return 0.0 };
+    d[first] + genes.windows(2).map(|w| d[w[0] * n + w[1]]).sum::<f64>() + d[last * n]
+}
+
+/// Order crossover (OX1): a random slice of `a` stays in place, the other slots take the
+/// remaining goals in `b`'s order.
+fn order_crossover(a: &[usize], b: &[usize], rng: &mut ChaCha8Rng, taken: &mut [bool], child: &mut [usize]) {
     let m = a.len();
     let (mut i, mut j) = (rng.random_range(0..m), rng.random_range(0..m));
     if i > j {
         std::mem::swap(&mut i, &mut j);
     }
-    let mut taken = vec![false; n_goals];
-    let mut child = vec![usize::MAX; m];
+    taken.fill(false);
     for k in i..=j {
         child[k] = a[k];
         taken[a[k]] = true;
     }
     let mut fill = b.iter().copied().filter(|&g| !taken[g]);
-    for slot in child.iter_mut().filter(|s| **s == usize::MAX) {
-        *slot = fill.next().unwrap_or(0);
+    for k in (0..i).chain(j + 1..m) {
+        child[k] = fill.next().unwrap_or(0);
     }
-    child
 }
 
 fn mutate(genes: &mut [usize], rng: &mut ChaCha8Rng) {
@@ -110,15 +123,54 @@ fn mutate(genes: &mut [usize], rng: &mut ChaCha8Rng) {
     }
 }
 
-fn tournament<'p>(pop: &'p [Individual], size: usize, rng: &mut ChaCha8Rng) -> &'p Individual {
-    let mut best = &pop[rng.random_range(0..pop.len())];
+fn tournament(pop: &Population, size: usize, rng: &mut ChaCha8Rng) -> usize {
+    let mut best = rng.random_range(0..pop.lengths.len());
     for _ in 1..size {
-        let other = &pop[rng.random_range(0..pop.len())];
-        if other.length < best.length {
+        let other = rng.random_range(0..pop.lengths.len());
+        if pop.lengths[other] < pop.lengths[best] {
             best = other;
         }
     }
     best
+}
+
+fn random_population(n: usize, size: usize, d: &[f64], rng: &mut ChaCha8Rng) -> Population {
+    let m = n - 1;
+    let mut genes = Vec::with_capacity(size * m);
+    for _ in 0..size {
+        let start = genes.len();
+        genes.extend(1..n);
+        let chromosome = &mut genes[start..];
+        for k in (1..m).rev() {
+            chromosome.swap(k, rng.random_range(0..=k));
+        }
+    }
+    let lengths = (0..size).map(|i| length_of(&genes[i * m..(i + 1) * m], d, n)).collect();
+    Population { genes, lengths, m }
+}
+
+/// One generation: elites copied, the rest bred by tournament, crossover and mutation.
+fn breed(pop: &Population, next: &mut Population, s: &GaSettings, d: &[f64], n: usize, rng: &mut ChaCha8Rng, taken: &mut [bool]) {
+    let m = pop.m;
+    let rank = pop.ranking();
+    for (slot, &e) in rank.iter().take(s.elitism).enumerate() {
+        next.genes[slot * m..(slot + 1) * m].copy_from_slice(pop.chromosome(e));
+        next.lengths[slot] = pop.lengths[e];
+    }
+    for slot in s.elitism..s.population {
+        let a = tournament(pop, s.tournament, rng);
+        let b = tournament(pop, s.tournament, rng);
+        let child = &mut next.genes[slot * m..(slot + 1) * m];
+        if rng.random_bool(s.crossover_rate) {
+            order_crossover(pop.chromosome(a), pop.chromosome(b), rng, taken, child);
+        } else {
+            child.copy_from_slice(pop.chromosome(a));
+        }
+        if rng.random_bool(s.mutation_rate) {
+            mutate(child, rng);
+        }
+        next.lengths[slot] = length_of(child, d, n);
+    }
 }
 
 /// The GA tour over `n` goals under `dist`, starting at goal 0; seeded and deterministic.
@@ -130,36 +182,19 @@ pub fn ga_tour(n: usize, dist: &dyn Fn(usize, usize) -> f64, settings: &GaSettin
     if n <= 3 {
         return Ok((0..n).collect());
     }
+    let d: Vec<f64> = (0..n * n).map(|k| dist(k / n, k % n)).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut pop: Vec<Individual> = (0..settings.population)
-        .map(|_| {
-            let mut genes: Vec<usize> = (1..n).collect();
-            for k in (1..genes.len()).rev() {
-                genes.swap(k, rng.random_range(0..=k));
-            }
-            let length = length_of(&genes, dist);
-            Individual { genes, length }
-        })
-        .collect();
-    let by_length = |a: &Individual, b: &Individual| a.length.total_cmp(&b.length);
-    pop.sort_by(by_length);
-    let (mut best, mut since) = (pop[0].length, 0);
+    let mut pop = random_population(n, settings.population, &d, &mut rng);
+    let mut next = Population { genes: pop.genes.clone(), lengths: pop.lengths.clone(), m: pop.m };
+    let mut taken = vec![false; n];
+    let mut best = pop.lengths.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut since = 0;
     for _ in 0..settings.generations {
-        let mut next: Vec<Individual> = pop[..settings.elitism].to_vec();
-        while next.len() < settings.population {
-            let a = tournament(&pop, settings.tournament, &mut rng);
-            let b = tournament(&pop, settings.tournament, &mut rng);
-            let mut genes = if rng.random_bool(settings.crossover_rate) { order_crossover(&a.genes, &b.genes, &mut rng, n) } else { a.genes.clone() };
-            if rng.random_bool(settings.mutation_rate) {
-                mutate(&mut genes, &mut rng);
-            }
-            let length = length_of(&genes, dist);
-            next.push(Individual { genes, length });
-        }
-        next.sort_by(by_length);
-        pop = next;
-        if pop[0].length < best - 1e-12 {
-            best = pop[0].length;
+        breed(&pop, &mut next, settings, &d, n, &mut rng, &mut taken);
+        std::mem::swap(&mut pop, &mut next);
+        let gen_best = pop.lengths.iter().copied().fold(f64::INFINITY, f64::min);
+        if gen_best < best - 1e-12 {
+            best = gen_best;
             since = 0;
         } else {
             since += 1;
@@ -168,8 +203,9 @@ pub fn ga_tour(n: usize, dist: &dyn Fn(usize, usize) -> f64, settings: &GaSettin
             }
         }
     }
+    let winner = pop.ranking()[0];
     let mut tour = vec![0];
-    tour.extend_from_slice(&pop[0].genes);
+    tour.extend_from_slice(pop.chromosome(winner));
     Ok(tour)
 }
 
