@@ -45,10 +45,24 @@ def run_cell(grid: multigoal.OccupancyGrid, n: int, instances: int, seed0: int) 
             "fallbacks": fallbacks}
 
 
+def compact_table(records: list[dict]) -> str:
+    """Goal counts as rows, each environment's mean +- std ms and the paper's seconds."""
+    header = ["goals"] + [f"env {e}: ours ms (paper s)" for e in (1, 2, 3)] + ["speed-up (min)"]
+    rows = []
+    for n in GOAL_COUNTS:
+        cells = [r for r in records if r["goals"] == n]
+        row: list[object] = [n]
+        row += [f"{r['mean_ms']:.2f} +- {r['std_ms']:.2f} ({r['paper_mean_s']:.2f})" for r in cells]
+        row.append(f"{min(r['paper_mean_s'] * 1e3 / r['mean_ms'] for r in cells):,.0f}x")
+        rows.append(row)
+    return markdown_table(header, rows)
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--instances", type=int, default=200)
     parser.add_argument("--json", help="also write the rows to this file")
+    parser.add_argument("--compact", action="store_true", help="one row per goal count, environments side by side")
     args = parser.parse_args()
     rows, records = [], []
     for env in (1, 2, 3):
@@ -59,8 +73,11 @@ def main() -> None:
             rows.append([env, n, f"{cell['mean_ms']:.3f}", f"{cell['std_ms']:.3f}", f"{cell['core_mean_ms']:.3f}",
                          f"{PAPER_MEAN_S[env][i]:.4f}", f"{paper_ms / cell['mean_ms']:,.0f}x", cell["fallbacks"]])
             records.append({"environment": env, "goals": n, **cell, "paper_mean_s": PAPER_MEAN_S[env][i]})
-    print(markdown_table(["env", "goals", "mean ms", "std ms", "core ms", "paper s", "speed-up", "fallback segments"],
-                         rows))
+    if args.compact:
+        print(compact_table(records))
+    else:
+        print(markdown_table(["env", "goals", "mean ms", "std ms", "core ms", "paper s", "speed-up",
+                              "fallback segments"], rows))
     if args.json:
         with open(args.json, "w", encoding="utf-8") as f:
             json.dump(records, f, indent=1)

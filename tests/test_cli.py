@@ -86,11 +86,19 @@ def test_goal_errors_name_the_goal(capsys, tmp_path):
     assert code == 2 and "goal 1 at (0, 0) is inside an obstacle" in err
 
 
-def test_demo_writes_plan(capsys, tmp_path):
+def test_demo_writes_plans_pictures_and_table(capsys, tmp_path):
     code, out, err = run(capsys, "demo", "--out", str(tmp_path))
     assert code == 0, err
-    plan = multigoal.Plan.from_json(tmp_path / "plan.json")
-    assert multigoal.check(multigoal.data.load("arena.map"), plan).valid
+    from multigoal.demo import demo_scenarios
+
+    for name, map_name, goals in demo_scenarios():
+        plan = multigoal.Plan.from_json(tmp_path / name / "plan.json")
+        assert multigoal.check(multigoal.data.load(map_name), plan).valid
+        assert len(plan.goals) == (20 if goals is None else len(goals))
+        assert (plan.settings["order"], plan.settings["planner"], plan.settings["enhance"]) == ("ga", "bnm", "pem")
+        assert (tmp_path / name / "plan.png").stat().st_size > 10_000
+        assert name in out
+    assert "IFP length" in out and "PEM length" in out
 
 
 def test_installed_entry_point(tmp_path):

@@ -123,9 +123,10 @@ def test_failed_segment_is_dotted_and_leaves_a_gap(arena, bnm_plan):
 
     (final,) = _lines(ax, "final-path")
     data = _xy(final)
-    assert np.isnan(data).any(axis=1).sum() == 1  # one gap where the failed segment was
-    kept = np.vstack([s.path for s in p.robots[0].segments if s.status != "failed"])
-    assert len(data[~np.isnan(data).any(axis=1)]) <= len(kept)
+    (gap,) = np.flatnonzero(np.isnan(data).any(axis=1))  # one gap where the failed segment was
+    before, after = p.robots[0].segments[:2], p.robots[0].segments[3:]
+    np.testing.assert_allclose(data[:gap], np.vstack([before[0].path, before[1].path[1:]]))
+    np.testing.assert_allclose(data[gap + 1:], np.vstack([after[0].path] + [s.path[1:] for s in after[1:]]))
     assert _legend_labels(ax) == ["tour", "final path", "failed"]
     assert "1 failed" in ax.get_title()
 
@@ -195,12 +196,20 @@ def test_plot_potential_contours(arena):
     fig = plot.plot_potential(arena, (3, 3), (20, 30), levels=12)
     ax = fig.axes[0]
     assert len(fig.axes) == 1
-    (contours,) = [c for c in ax.collections if hasattr(c, "levels")]
+    (contours,) = [c for c in ax.collections if c.get_gid() == "potential"]
     field = plot.potential_field(arena.width, arena.height, (3, 3), (20, 30))
-    assert contours.levels.min() >= 0 and contours.levels.max() <= field.max()
-    assert contours.levels.min() < 0.1 * field.max()
+    assert np.unravel_index(field.argmin(), field.shape) == (30, 20) and field.min() == 0
+    np.testing.assert_allclose(contours.levels, np.linspace(0, field.max(), 14)[1:-1])
+    assert 0 < contours.levels.min() < 0.1 * field.max()
     np.testing.assert_array_equal(_xy(_lines(ax, "g2")[0]), [[20, 30]])
     np.testing.assert_array_equal(_xy(_lines(ax, "g1")[0]), [[3, 3]])
+    assert _legend_labels(ax) == ["g1 (from)", "g2 (to)"]
+
+    ax = plot.plot_potential(arena, (3, 3), (20, 30), potential="literal", levels=[-1, 0.5, 2, 1e9]).axes[0]
+    (contours,) = [c for c in ax.collections if c.get_gid() == "potential"]
+    np.testing.assert_array_equal(contours.levels, [0.5, 2])
+    with pytest.raises(multigoal.InvalidParameterError):
+        plot.plot_potential(arena, (3, 3), (20, 30), levels=0)
 
 
 def test_save_figure_writes_png(tmp_path, arena, bnm_plan):

@@ -279,22 +279,36 @@ def potential_field(width: int, height: int, g1: Any, g2: Any, potential: str = 
     return np.sqrt((s / norm) ** 2 + d_l**2)
 
 
+def _levels(field: np.ndarray, levels: int | Sequence[float]) -> np.ndarray:
+    """Contour values: ``levels`` evenly spaced values strictly between the field's minimum and
+    maximum for an int, else the given values inside that range (empty for a flat field)."""
+    lo, hi = float(field.min()), float(field.max())
+    if isinstance(levels, (int, np.integer)) and not isinstance(levels, bool):
+        if levels < 1:
+            raise InvalidParameterError(f"levels must be at least 1, got {levels}", name="levels", value=levels)
+        values = np.linspace(lo, hi, int(levels) + 2)[1:-1]
+    else:
+        values = np.unique(np.asarray(levels, dtype=np.float64).reshape(-1))
+    return values[(values > lo) & (values < hi)] if hi > lo else np.zeros(0)
+
+
 def plot_potential(grid: OccupancyGrid, g1: Any, g2: Any, *, potential: str = "paper", weight: float = 0.5,
                    levels: int | Sequence[float] = 20, title: str | None = None, ax: Axes | None = None) -> Figure:
     """The map with contour lines of the BNM potential E of the segment ``g1 -> g2`` over all
     cell centres (see :func:`potential_field`), like Figure 2 of the paper; ``g1`` is marked
-    by a green square, ``g2`` (where E is 0) by a red star. ``levels`` is a number of contour
-    levels or their values.
+    by a green square, ``g2`` (where E is 0) by a red star. ``levels`` is the number of
+    contour lines, evenly spaced strictly between the minimum and maximum of E, or their values.
 
-    :raises InvalidParameterError: for an unknown potential, a bad point or weight.
+    :raises InvalidParameterError: for an unknown potential, a bad point, weight or ``levels < 1``.
     """
     field = potential_field(grid.width, grid.height, g1, g2, potential, weight)
     (x1, y1), (x2, y2) = _point("g1", g1), _point("g2", g2)
     ax = _new_axes(grid.width, grid.height, ax)
     draw_grid(ax, grid)
-    if np.ptp(field) > 0:
+    values = _levels(field, levels)
+    if len(values):
         xs, ys = np.arange(grid.width), np.arange(grid.height)
-        ax.contour(xs, ys, field, levels=levels, cmap="viridis", linewidths=0.9, zorder=2)
+        ax.contour(xs, ys, field, levels=values, cmap="viridis", linewidths=0.9, zorder=2, gid="potential")
     ax.plot([x1], [y1], linestyle="none", marker="s", markersize=8, color="tab:green", markeredgecolor="black",
             zorder=5, label="g1 (from)", gid="g1")
     ax.plot([x2], [y2], linestyle="none", marker="*", markersize=13, color="tab:red", markeredgecolor="black",

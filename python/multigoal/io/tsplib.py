@@ -138,12 +138,14 @@ def load_tsp(path: StrPath) -> TspInstance:
     header: dict[str, str] = {}
     comments: list[str] = []
     section_line: int | None = None
+    end_line = len(lines) or None
     for line, text in _numbered(lines):
         keyword = _keyword(text)
         if keyword == "NODE_COORD_SECTION":
             section_line = line
             break
         if keyword == "EOF":
+            end_line = line
             break
         if ":" not in text and keyword.endswith("_SECTION"):
             raise GoalFormatError(f"section {keyword} is not supported (only NODE_COORD_SECTION)", path=p, line=line)
@@ -156,7 +158,7 @@ def load_tsp(path: StrPath) -> TspInstance:
         _check_tsp_header(key, value, p, line)
         header[key] = value
     if section_line is None:
-        raise GoalFormatError("no NODE_COORD_SECTION", path=p, line=len(lines) or None)
+        raise GoalFormatError("no NODE_COORD_SECTION", path=p, line=end_line)
     for key in ("DIMENSION", "EDGE_WEIGHT_TYPE"):
         if key not in header:
             raise GoalFormatError(f"{key} missing: it must be given in the header before NODE_COORD_SECTION",
@@ -230,12 +232,14 @@ def load_tour(path: StrPath) -> list[int]:
     lines = _lines(p, "TSPLIB tour file")
     dimension: int | None = None
     section_line: int | None = None
+    end_line = len(lines) or None
     for line, text in _numbered(lines):
         keyword = _keyword(text)
         if keyword == "TOUR_SECTION":
             section_line = line
             break
         if keyword == "EOF":
+            end_line = line
             break
         key, value = _header(text, p, line)
         if key == "TYPE" and value.upper() != "TOUR":
@@ -243,7 +247,7 @@ def load_tour(path: StrPath) -> list[int]:
         if key == "DIMENSION":
             dimension = _int_value(value, "DIMENSION", p, line)
     if section_line is None:
-        raise GoalFormatError("no TOUR_SECTION", path=p, line=len(lines) or None)
+        raise GoalFormatError("no TOUR_SECTION", path=p, line=end_line)
     return _tour_section(lines, section_line, dimension, p)
 
 
