@@ -20,18 +20,22 @@ __all__ = ["ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "ORDERS", "PLANNERS", "POTEN
 #: nearest-neighbour from goal 0, ``given`` the input order.
 ORDERS = ("ga", "nearest", "given")
 #: Segment planners: ``bnm`` the paper's Boundary Node Method, ``astar`` A* on the 8-connected
-#: grid of free cell centres (optimal there).
-PLANNERS = ("bnm", "astar")
-#: Path enhancement: ``pem`` the paper's Path Enhancement Method, ``none`` keeps the path.
-ENHANCERS = ("pem", "none")
+#: grid of free cell centres (optimal there), ``theta`` Theta* (any angle), ``exact`` the true
+#: shortest path at the clearance (straight segments and arcs around obstacle corners).
+PLANNERS = ("bnm", "astar", "theta", "exact")
+#: Path enhancement: ``pem`` the paper's Path Enhancement Method, ``taut`` the shortest path
+#: through the initial path's corridor, ``none`` keeps the path.
+ENHANCERS = ("pem", "taut", "none")
 #: BNM potentials: ``paper`` E = d_p + w * d_l (default), ``euclidean`` E = d_p, ``literal`` the
 #: printed Eq. 2-3 (kept for comparison: it has local minima in free space).
 POTENTIALS = ("paper", "euclidean", "literal")
 #: Planner that re-plans a failed segment; ``none`` leaves it failed.
-FALLBACKS = ("astar", "none")
+FALLBACKS = ("astar", "theta", "none")
 MODES = ("visit-all", "split")
-#: The genetic algorithm's defaults (keys of the ``ga`` option).
-GA_DEFAULTS = {"population": 60, "generations": 600, "stall": 150, "tournament": 3, "elitism": 2,
+#: The genetic algorithm's defaults (keys of the ``ga`` option). ``generations`` and ``stall``
+#: of 0 mean a budget that grows with the number of goals n: max(600, 60 n) generations,
+#: stopping after max(150, 12 n) without improvement.
+GA_DEFAULTS = {"population": 60, "generations": 0, "stall": 0, "tournament": 3, "elitism": 2,
                "crossover": 0.9, "mutation": 0.4}
 
 
@@ -55,6 +59,13 @@ def _as_goals(goals: Any) -> np.ndarray:
     return parse_goals(goals)
 
 
+def _positive(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) or not (
+            np.isfinite(value) and value > 0):
+        raise InvalidParameterError(f"{name} must be a positive number, got {value!r}", name=name, value=value)
+    return float(value)
+
+
 def _seed(seed: Any) -> int:
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < 2**64:
         raise InvalidParameterError(f"seed must be an integer from 0 to 2**64 - 1, got {seed!r}", name="seed", value=seed)
@@ -62,7 +73,8 @@ def _seed(seed: Any) -> int:
 
 
 def _settings(*, order: str, planner: str, enhance: str, clearance: float, seed: Any, potential: str,
-              potential_weight: float, fallback: str, ga: dict[str, Any] | None) -> dict[str, Any]:
+              potential_weight: float, fallback: str, ga: dict[str, Any] | None,
+              exact_time_limit_ms: float = 5000.0) -> dict[str, Any]:
     unknown = set(ga or {}) - set(GA_DEFAULTS)
     if unknown:
         raise InvalidParameterError(f"unknown GA option(s) {sorted(unknown)} (known: {', '.join(GA_DEFAULTS)})",
@@ -70,16 +82,23 @@ def _settings(*, order: str, planner: str, enhance: str, clearance: float, seed:
     settings = {"order": _choice("order", order, ORDERS), "planner": _choice("planner", planner, PLANNERS),
                 "enhance": _choice("enhance", enhance, ENHANCERS), "clearance": float(clearance),
                 "potential": _choice("potential", potential, POTENTIALS), "potential_weight": float(potential_weight),
-                "fallback": _choice("fallback", fallback, FALLBACKS), "seed": _seed(seed)}
+                "fallback": _choice("fallback", fallback, FALLBACKS), "seed": _seed(seed),
+                "exact_time_limit_ms": _positive("exact_time_limit_ms", exact_time_limit_ms)}
     for key, default in GA_DEFAULTS.items():
-        settings[f"ga_{key}"] = (ga or {}).get(key, default)
+        value = (ga or {}).get(key, default)
+        kind = float if isinstance(default, float) else int
+        if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) or (
+                kind is int and value != int(value)) or not np.isfinite(value) or value < 0:
+            raise InvalidParameterError(f"GA option {key!r} must be a non-negative {kind.__name__}, got {value!r}",
+                                        name=f"ga_{key}", value=value)
+        settings[f"ga_{key}"] = kind(value)
     return settings
 
 
 def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = "ga", planner: str = "bnm",
          enhance: str = "pem", clearance: float = 0.5, seed: int = 0, robots: int = 1, mode: str = "visit-all",
          robot_radius: float | None = None, potential: str = "paper", potential_weight: float = 0.5,
-         fallback: str = "astar", ga: dict[str, Any] | None = None) -> Plan:
+         fallback: str = "astar", ga: dict[str, Any] | None = None, exact_time_limit_ms: float = 5000.0) -> Plan:
     """Plan a shortest collision-free closed tour through ``goals``. The defaults are the
     paper's pipeline: GA ordering, Boundary Node Method, Path Enhancement Method.
 
@@ -97,6 +116,8 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = 
     :param potential: BNM potential, one of :data:`POTENTIALS`; ``potential_weight`` is its w.
     :param fallback: planner for segments the BNM cannot plan (status ``fallback``), or ``none``.
     :param ga: overrides of :data:`GA_DEFAULTS`.
+    :param exact_time_limit_ms: time limit of one exact (or taut) query; a segment that hits it
+        fails (and goes to the fallback).
     :returns: the :class:`Plan`; a segment that could not be planned has status ``failed``.
     :raises InvalidGoalError: for a goal off the map, in or too close to an obstacle, duplicated,
         unreachable from the others, or fewer than 2 goals.
@@ -105,7 +126,8 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = 
     g = _as_grid(grid)
     pts = np.ascontiguousarray(_as_goals(goals), dtype=np.int64).reshape(-1, 2)
     settings = _settings(order=order, planner=planner, enhance=enhance, clearance=clearance, seed=seed,
-                         potential=potential, potential_weight=potential_weight, fallback=fallback, ga=ga)
+                         potential=potential, potential_weight=potential_weight, fallback=fallback, ga=ga,
+                         exact_time_limit_ms=exact_time_limit_ms)
     settings.update(robot_radius=float(clearance if robot_radius is None else robot_radius),
                     mode=_choice("mode", mode, MODES), robots=int(robots))
     if robots != 1:
@@ -120,7 +142,8 @@ def _plan_from_core(grid: OccupancyGrid, goals: np.ndarray, settings: dict[str, 
     for r in raw["robots"]:
         segments = [Segment(from_=s["from"], to=s["to"], to_goal=s["to_goal"], planner=s["planner"],
                             status=s["status"], path=s["path"], length=s["length"], message=s["message"],
-                            initial_path=s["initial_path"]) for s in r["segments"]]
+                            initial_path=s["initial_path"], optimal_length=s["optimal_length"])
+                    for s in r["segments"]]
         robots.append(RobotPlan(id=r["id"], start=r["start"], tour=list(r["tour"]), length=r["length"],
                                 segments=segments))
     info = MapInfo(source=grid.source, width=grid.width, height=grid.height, resolution=grid.resolution,
@@ -141,6 +164,12 @@ class PathResult:
     planner: str
     message: str = ""
     initial_path: np.ndarray | None = None
+    optimal_length: float | None = None
+
+    @property
+    def best_length(self) -> float:
+        """The exact length when the planner reports one (``exact``, ``taut``), else ``length``."""
+        return self.length if self.optimal_length is None else self.optimal_length
 
 
 def _cell(name: str, value: Any) -> tuple[int, int]:
@@ -153,7 +182,7 @@ def _cell(name: str, value: Any) -> tuple[int, int]:
 
 def find_path(grid: OccupancyGrid | str | PathLike[str], start: Any, goal: Any, *, planner: str = "astar",
               enhance: str = "none", clearance: float = 0.5, potential: str = "paper", potential_weight: float = 0.5,
-              fallback: str = "none") -> PathResult:
+              fallback: str = "none", exact_time_limit_ms: float = 5000.0) -> PathResult:
     """The path between two cells with the given planner (and enhancement).
 
     :raises InvalidPointError: if start or goal is off the map or not free at the clearance.
@@ -161,11 +190,13 @@ def find_path(grid: OccupancyGrid | str | PathLike[str], start: Any, goal: Any, 
     """
     g = _as_grid(grid)
     settings = _settings(order="given", planner=planner, enhance=enhance, clearance=clearance, seed=0,
-                         potential=potential, potential_weight=potential_weight, fallback=fallback, ga=None)
+                         potential=potential, potential_weight=potential_weight, fallback=fallback, ga=None,
+                         exact_time_limit_ms=exact_time_limit_ms)
     raw = _core.find_path(g.model(clearance), _cell("start", start), _cell("goal", goal), settings)
     ok = raw["status"] != "failed"
     return PathResult(status=raw["status"], path=raw["path"], length=raw["length"] if ok else float("nan"),
-                      planner=raw["planner"], message=raw["message"], initial_path=raw["initial_path"])
+                      planner=raw["planner"], message=raw["message"], initial_path=raw["initial_path"],
+                      optimal_length=raw["optimal_length"])
 
 
 def order_goals(points: Any, *, order: str = "ga", seed: int = 0, ga: dict[str, Any] | None = None) -> list[int]:

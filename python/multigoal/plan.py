@@ -60,6 +60,7 @@ class Segment:
     length: float
     message: str = ""
     initial_path: np.ndarray | None = None
+    optimal_length: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"from": [_num(v) for v in self.from_], "to": [_num(v) for v in self.to],
@@ -70,6 +71,8 @@ class Segment:
             out["initial_path"] = _point_list(self.initial_path)
         out["path"] = _point_list(self.path)
         out["length"] = float(self.length)
+        if self.optimal_length is not None:
+            out["optimal_length"] = float(self.optimal_length)
         return out
 
     @classmethod
@@ -77,7 +80,8 @@ class Segment:
         initial = d.get("initial_path")
         return cls(from_=tuple(map(float, d["from"])), to=tuple(map(float, d["to"])), to_goal=d["to_goal"],
                    planner=d["planner"], status=d["status"], path=_points(d["path"]), length=float(d["length"]),
-                   message=d.get("message", "") or "", initial_path=None if initial is None else _points(initial))
+                   message=d.get("message", "") or "", initial_path=None if initial is None else _points(initial),
+                   optimal_length=d.get("optimal_length"))
 
 
 @dataclass

@@ -98,6 +98,17 @@ impl CollisionModel {
         self.moves[index]
     }
 
+    /// The free unit moves from the cell with row-major `index`: `(neighbour index, cost)`,
+    /// cost 1 for straight and sqrt 2 for diagonal moves.
+    pub fn moves_from(&self, index: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let mask = self.moves[index];
+        let width = self.grid.width() as i64;
+        DIRECTIONS.iter().enumerate().filter(move |(k, _)| mask & (1 << k) != 0).map(move |(_, &(dx, dy))| {
+            let cost = if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 };
+            ((index as i64 + dy * width + dx) as usize, cost)
+        })
+    }
+
     /// Whether the point is free.
     pub fn is_free_point(&self, p: Point) -> bool {
         self.is_free_segment(p, p)

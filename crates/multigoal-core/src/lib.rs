@@ -22,7 +22,9 @@ pub mod pem;
 pub mod pipeline;
 pub mod potential;
 pub mod search;
+pub mod segment;
 pub mod solution;
+pub mod taut;
 pub mod tour;
 pub mod verify;
 

@@ -2,16 +2,14 @@
 
 use std::time::Instant;
 
-use crate::bnm::{Bnm, BnmStatus};
 use crate::collision::CollisionModel;
 use crate::error::{PlanError, Result};
 use crate::goals::validate_goals;
-use crate::grid::{polyline_length, Cell, Point};
-use crate::pem::enhance;
+use crate::grid::{Cell, Point};
 use crate::potential::PotentialKind;
-use crate::search::astar::AStar;
-use crate::search::SearchStatus;
-use crate::solution::{PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
+use crate::search::exact::ExactSettings;
+use crate::segment::SegmentPlanners;
+use crate::solution::{PlanStatus, RobotPlan, Timings, TourPlan};
 use crate::tour::ga::{ga_tour, GaSettings};
 use crate::tour::nearest::nearest_neighbour;
 
@@ -52,6 +50,10 @@ pub enum Planner {
     AStar,
     /// The paper's Boundary Node Method.
     Bnm,
+    /// Theta*: any-angle A* over free cell centres.
+    Theta,
+    /// The exact Euclidean shortest path at the clearance (tangent visibility graph).
+    Exact,
 }
 
 impl Planner {
@@ -63,7 +65,9 @@ impl Planner {
         match name {
             "astar" => Ok(Self::AStar),
             "bnm" => Ok(Self::Bnm),
-            _ => Err(unknown("planner", name, &["bnm", "astar"])),
+            "theta" => Ok(Self::Theta),
+            "exact" => Ok(Self::Exact),
+            _ => Err(unknown("planner", name, &["bnm", "astar", "theta", "exact"])),
         }
     }
 
@@ -72,6 +76,8 @@ impl Planner {
         match self {
             Self::AStar => "astar",
             Self::Bnm => "bnm",
+            Self::Theta => "theta",
+            Self::Exact => "exact",
         }
     }
 }
@@ -83,6 +89,9 @@ pub enum Enhance {
     None,
     /// The paper's Path Enhancement Method (greedy line-of-sight shortcutting).
     Pem,
+    /// The shortest path through the corridor of the initial path (string pulling), bending
+    /// at obstacle corners at the clearance.
+    Taut,
 }
 
 impl Enhance {
@@ -94,7 +103,8 @@ impl Enhance {
         match name {
             "none" => Ok(Self::None),
             "pem" => Ok(Self::Pem),
-            _ => Err(unknown("enhance", name, &["pem", "none"])),
+            "taut" => Ok(Self::Taut),
+            _ => Err(unknown("enhance", name, &["pem", "none", "taut"])),
         }
     }
 }
@@ -131,6 +141,8 @@ pub struct TourSettings {
     pub fallback: Option<Planner>,
     /// Genetic algorithm parameters (for [`Order::Ga`]).
     pub ga: GaSettings,
+    /// Settings of the exact planner (and of taut enhancement).
+    pub exact: ExactSettings,
     /// Seed of every random choice.
     pub seed: u64,
 }
@@ -145,6 +157,7 @@ impl Default for TourSettings {
             potential: PotentialKind::DEFAULT,
             fallback: Some(Planner::AStar),
             ga: GaSettings::default(),
+            exact: ExactSettings::default(),
             seed: 0,
         }
     }
@@ -196,93 +209,6 @@ pub fn plan_tour(model: &CollisionModel, goals: &[Cell], settings: &TourSettings
     let robot = RobotPlan { id: 0, start: goals[order[0]].centre(), tour: order, segments, length };
     timings.total_ms = ms(t0);
     Ok(TourPlan { status, goals: goals.to_vec(), robots: vec![robot], length, timings })
-}
-
-/// The planners of one tour, with their reusable search state.
-pub struct SegmentPlanners<'m> {
-    model: &'m CollisionModel,
-    astar: Option<AStar>,
-    bnm: Option<Bnm>,
-}
-
-/// A raw path from one planner run: the cells, or why there is none.
-type Raw = std::result::Result<Vec<Cell>, String>;
-
-impl<'m> SegmentPlanners<'m> {
-    /// Planners over `model`; their state is allocated on first use.
-    pub fn new(model: &'m CollisionModel) -> Self {
-        Self { model, astar: None, bnm: None }
-    }
-
-    /// Runs one planner from `a` to `b`.
-    ///
-    /// # Errors
-    /// Why the planner found no path (a status for the segment, not a failure of the call).
-    pub fn run(&mut self, planner: Planner, potential: PotentialKind, a: Cell, b: Cell) -> Raw {
-        let cells = self.model.grid().cell_count();
-        match planner {
-            Planner::AStar => {
-                let found = self.astar.get_or_insert_with(|| AStar::new(cells)).find_path(self.model, a, b);
-                if found.status == SearchStatus::Found { Ok(found.cells) } else { Err("astar found no path".to_string()) }
-            }
-            Planner::Bnm => {
-                let found = self.bnm.get_or_insert_with(|| Bnm::new(cells)).find_path(self.model, a, b, potential);
-                match found.status {
-                    BnmStatus::Reached => Ok(found.cells),
-                    BnmStatus::Failed(why) => Err(format!("bnm failed: {why}")),
-                }
-            }
-        }
-    }
-
-    /// Plans and enhances the segment from goal `from` to goal `to`.
-    pub fn segment(&mut self, settings: &TourSettings, goals: &[Cell], from: usize, to: usize, timings: &mut Timings) -> Segment {
-        let (a, b) = (goals[from], goals[to]);
-        let t = Instant::now();
-        let mut planner = settings.planner;
-        let mut status = SegmentStatus::Ok;
-        let mut message = String::new();
-        let mut raw = self.run(planner, settings.potential, a, b);
-        if let (Err(why), Some(fallback)) = (&raw, settings.fallback.filter(|&f| f != planner)) {
-            message = format!("{why}; re-planned by {}", fallback.name());
-            planner = fallback;
-            status = SegmentStatus::Fallback;
-            raw = self.run(fallback, settings.potential, a, b);
-        }
-        timings.paths_ms += ms(t);
-        let mut segment = Segment {
-            from: a.centre(),
-            to: b.centre(),
-            to_goal: Some(to),
-            planner: planner.name().to_string(),
-            status,
-            message,
-            initial_path: None,
-            path: Vec::new(),
-            length: 0.0,
-        };
-        match raw {
-            Ok(cells) => {
-                let t = Instant::now();
-                let initial: Vec<Point> = cells.iter().map(|c| c.centre()).collect();
-                segment.path = match settings.enhance {
-                    Enhance::Pem => enhance(self.model, &initial),
-                    Enhance::None => initial.clone(),
-                };
-                if settings.enhance != Enhance::None || planner == Planner::Bnm {
-                    segment.initial_path = Some(initial);
-                }
-                segment.length = polyline_length(&segment.path);
-                timings.enhance_ms += ms(t);
-            }
-            Err(why) => {
-                segment.status = SegmentStatus::Failed;
-                segment.message = format!("{}{why} (from goal {from} at ({}, {}) to goal {to} at ({}, {}))",
-                    if segment.message.is_empty() { String::new() } else { format!("{}; ", segment.message) }, a.x, a.y, b.x, b.y);
-            }
-        }
-        segment
-    }
 }
 
 /// Milliseconds since `t`.

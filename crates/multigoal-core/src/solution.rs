@@ -84,6 +84,9 @@ pub struct Segment {
     pub path: Vec<Point>,
     /// Length of `path` in cells (0 if failed).
     pub length: f64,
+    /// The exact length of the curve `path` draws, when its arcs are drawn as polylines that
+    /// stay outside them (exact planner, taut enhancement); `length` is then slightly larger.
+    pub optimal_length: Option<f64>,
 }
 
 /// The plan of one robot.

@@ -77,5 +77,6 @@ pub fn segment_to_dict<'py>(py: Python<'py>, s: &Segment) -> PyResult<Bound<'py,
     }
     out.set_item("path", points_to_array(py, &s.path)?)?;
     out.set_item("length", s.length)?;
+    out.set_item("optimal_length", s.optimal_length)?;
     Ok(out)
 }

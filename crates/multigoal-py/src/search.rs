@@ -2,7 +2,7 @@
 
 use multigoal_core::goals::validate_point;
 use multigoal_core::grid::Cell;
-use multigoal_core::pipeline::SegmentPlanners;
+use multigoal_core::segment::SegmentPlanners;
 use multigoal_core::solution::Timings;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;

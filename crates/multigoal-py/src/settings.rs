@@ -1,6 +1,7 @@
 //! Planner settings from a Python dict (keys as in the plan file's `settings`).
 
 use multigoal_core::pipeline::{parse_potential, Enhance, Order, Planner, TourSettings};
+use multigoal_core::search::exact::ExactSettings;
 use multigoal_core::tour::ga::GaSettings;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -32,6 +33,7 @@ pub fn tour_settings(d: &Bound<'_, PyDict>) -> PyResult<multigoal_core::Result<T
     let weight = get(d, "potential_weight", 0.5)?;
     let fallback = get(d, "fallback", "astar".to_string())?;
     let seed = get(d, "seed", 0u64)?;
+    let exact = ExactSettings { time_limit_ms: get(d, "exact_time_limit_ms", base.exact.time_limit_ms)?, ..base.exact };
     Ok((|| {
         Ok(TourSettings {
             order: Order::parse(&order)?,
@@ -40,6 +42,7 @@ pub fn tour_settings(d: &Bound<'_, PyDict>) -> PyResult<multigoal_core::Result<T
             potential: parse_potential(&potential, weight)?,
             fallback: if fallback == "none" { None } else { Some(Planner::parse(&fallback)?) },
             ga,
+            exact,
             seed,
         })
     })())

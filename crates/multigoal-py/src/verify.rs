@@ -44,6 +44,7 @@ fn segment(d: &Bound<'_, PyDict>) -> PyResult<Segment> {
         initial_path: initial,
         path: array_to_points(&path),
         length: item(d, "length")?,
+        optimal_length: None,
     })
 }
 

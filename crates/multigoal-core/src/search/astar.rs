@@ -4,7 +4,7 @@ use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use super::{cell_path_length, octile, GridPath, SearchStatus};
-use crate::collision::{CollisionModel, DIRECTIONS};
+use crate::collision::CollisionModel;
 use crate::grid::Cell;
 
 const NONE: u32 = u32::MAX;
@@ -67,7 +67,6 @@ impl AStar {
         self.next_generation();
         let gen = self.generation;
         let (s, t) = (grid.index(start), grid.index(goal));
-        let width = grid.width() as i64;
         let mut open = BinaryHeap::new();
         self.g[s] = 0.0;
         self.parent[s] = NONE;
@@ -85,13 +84,8 @@ impl AStar {
                 let cells = self.trace(model, t);
                 return GridPath { status: SearchStatus::Found, length: cell_path_length(&cells), cells, expanded };
             }
-            let mask = model.move_mask_of(i);
-            for (k, (dx, dy)) in DIRECTIONS.iter().enumerate() {
-                if mask & (1 << k) == 0 {
-                    continue;
-                }
-                let j = (i as i64 + dy * width + dx) as usize;
-                let ng = g + if *dx != 0 && *dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 };
+            for (j, cost) in model.moves_from(i) {
+                let ng = g + cost;
                 if self.closed[j] == gen || (self.stamp[j] == gen && ng >= self.g[j]) {
                     continue;
                 }

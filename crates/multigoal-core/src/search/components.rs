@@ -2,7 +2,7 @@
 
 use std::collections::VecDeque;
 
-use crate::collision::{CollisionModel, DIRECTIONS};
+use crate::collision::CollisionModel;
 
 /// Label of cells that are not free.
 pub const NOT_FREE: u32 = u32::MAX;
@@ -13,7 +13,6 @@ pub const NOT_FREE: u32 = u32::MAX;
 /// a breadth-first flood labels it exactly.
 pub fn components(model: &CollisionModel) -> (Vec<u32>, Vec<usize>) {
     let grid = model.grid();
-    let width = grid.width() as i64;
     let mut label = vec![NOT_FREE; grid.cell_count()];
     let mut sizes = Vec::new();
     let mut queue = VecDeque::new();
@@ -27,14 +26,10 @@ pub fn components(model: &CollisionModel) -> (Vec<u32>, Vec<usize>) {
         let mut size = 0;
         while let Some(i) = queue.pop_front() {
             size += 1;
-            let mask = model.move_mask_of(i);
-            for (k, (dx, dy)) in DIRECTIONS.iter().enumerate() {
-                if mask & (1 << k) != 0 {
-                    let j = (i as i64 + dy * width + dx) as usize;
-                    if label[j] == NOT_FREE {
-                        label[j] = id;
-                        queue.push_back(j);
-                    }
+            for (j, _) in model.moves_from(i) {
+                if label[j] == NOT_FREE {
+                    label[j] = id;
+                    queue.push_back(j);
                 }
             }
         }

@@ -3,7 +3,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use crate::collision::{CollisionModel, DIRECTIONS};
+use crate::collision::CollisionModel;
 use crate::grid::Cell;
 
 #[derive(Clone, Copy, PartialEq)]
@@ -30,7 +30,6 @@ impl PartialOrd for Entry {
 /// (`f64::INFINITY` where unreachable or not free). Sources that are not free are ignored.
 pub fn distance_field(model: &CollisionModel, sources: &[Cell]) -> Vec<f64> {
     let grid = model.grid();
-    let width = grid.width() as i64;
     let mut dist = vec![f64::INFINITY; grid.cell_count()];
     let mut open = BinaryHeap::new();
     for &s in sources {
@@ -45,13 +44,8 @@ pub fn distance_field(model: &CollisionModel, sources: &[Cell]) -> Vec<f64> {
         if d > dist[i] {
             continue;
         }
-        let mask = model.move_mask_of(i);
-        for (k, (dx, dy)) in DIRECTIONS.iter().enumerate() {
-            if mask & (1 << k) == 0 {
-                continue;
-            }
-            let j = (i as i64 + dy * width + dx) as usize;
-            let nd = d + if *dx != 0 && *dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 };
+        for (j, cost) in model.moves_from(i) {
+            let nd = d + cost;
             if nd < dist[j] {
                 dist[j] = nd;
                 open.push(Entry { d: nd, index: j as u32 });

@@ -3,6 +3,10 @@
 pub mod astar;
 pub mod components;
 pub mod dijkstra;
+pub mod exact;
+pub mod geodesic;
+pub mod tangent;
+pub mod theta;
 
 use crate::grid::Cell;
 

@@ -5,7 +5,8 @@
 //! generation keeps the `elitism` best, then fills the population with children of parents
 //! chosen by tournament: order crossover (OX1) with probability `crossover_rate`, then, with
 //! probability `mutation_rate`, an inversion (half the time) or a swap mutation. The run stops
-//! after `generations` generations or `stall` generations without improvement.
+//! after `generations` generations or `stall` generations without improvement; 0 for either
+//! means a budget that grows with the number of goals (see [`GaSettings::budget`]).
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -17,9 +18,9 @@ use crate::error::{PlanError, Result};
 pub struct GaSettings {
     /// Individuals per generation.
     pub population: usize,
-    /// Upper bound on generations.
+    /// Upper bound on generations (0: `max(600, 60 n)`).
     pub generations: usize,
-    /// Stop after this many generations without improvement.
+    /// Stop after this many generations without improvement (0: `max(150, 12 n)`).
     pub stall: usize,
     /// Tournament size of parent selection.
     pub tournament: usize,
@@ -35,7 +36,17 @@ impl Default for GaSettings {
     /// Defaults that reach the brute-force optimum on small instances in well under a
     /// millisecond (see the tests and the benchmarks).
     fn default() -> Self {
-        Self { population: 60, generations: 600, stall: 150, tournament: 3, elitism: 2, crossover_rate: 0.9, mutation_rate: 0.4 }
+        Self { population: 60, generations: 0, stall: 0, tournament: 3, elitism: 2, crossover_rate: 0.9, mutation_rate: 0.4 }
+    }
+}
+
+impl GaSettings {
+    /// The generation budget and stall limit for `n` goals: a permutation space that grows
+    /// with n needs more generations for the same quality.
+    pub fn budget(&self, n: usize) -> (usize, usize) {
+        let generations = if self.generations == 0 { (60 * n).max(600) } else { self.generations };
+        let stall = if self.stall == 0 { (12 * n).max(150) } else { self.stall };
+        (generations, stall)
     }
 }
 
@@ -189,7 +200,8 @@ pub fn ga_tour(n: usize, dist: &dyn Fn(usize, usize) -> f64, settings: &GaSettin
     let mut taken = vec![false; n];
     let mut best = pop.lengths.iter().copied().fold(f64::INFINITY, f64::min);
     let mut since = 0;
-    for _ in 0..settings.generations {
+    let (generations, stall) = settings.budget(n);
+    for _ in 0..generations {
         breed(&pop, &mut next, settings, &d, n, &mut rng, &mut taken);
         std::mem::swap(&mut pop, &mut next);
         let gen_best = pop.lengths.iter().copied().fold(f64::INFINITY, f64::min);
@@ -198,7 +210,7 @@ pub fn ga_tour(n: usize, dist: &dyn Fn(usize, usize) -> f64, settings: &GaSettin
             since = 0;
         } else {
             since += 1;
-            if since >= settings.stall {
+            if since >= stall {
                 break;
             }
         }
