@@ -4,8 +4,8 @@ Coordinates everywhere: cell ``(x, y)`` is column ``x``, row ``y``, 0-based, row
 distances in cells. See the README for the collision model.
 """
 
-from .api import (ENHANCERS, FALLBACKS, GA_DEFAULTS, ORDERS, PLANNERS, POTENTIALS, PathResult, find_path,
-                  order_goals, plan, random_goals)
+from .api import (DISTANCES, ENHANCERS, FALLBACKS, GA_DEFAULTS, ORDERS, PLANNERS, POTENTIALS, PathResult, find_path,
+                  order_goals, plan, random_goals, solve_tsp)
 from .check import CheckProblem, CheckReport, check
 from .exceptions import (GoalFormatError, InternalError, InvalidGoalError, InvalidParameterError, InvalidPointError,
                          MapFileNotFoundError, MapFormatError, MapSizeError, MultigoalError, PlanFormatError)
@@ -15,9 +15,9 @@ from .plan import MapInfo, Plan, RobotPlan, Segment
 __version__ = "0.1.0"
 
 __all__ = [
-    "DEFAULT_MAX_CELLS", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "ORDERS", "PLANNERS", "POTENTIALS",
+    "DEFAULT_MAX_CELLS", "DISTANCES", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "ORDERS", "PLANNERS", "POTENTIALS",
     "CheckProblem", "CheckReport", "GoalFormatError", "InternalError", "InvalidGoalError", "InvalidParameterError",
     "InvalidPointError", "MapFileNotFoundError", "MapFormatError", "MapSizeError", "MapInfo", "MultigoalError",
     "OccupancyGrid", "PathResult", "Plan", "PlanFormatError", "RobotPlan", "Segment",
-    "check", "find_path", "order_goals", "plan", "random_goals",
+    "check", "find_path", "order_goals", "plan", "random_goals", "solve_tsp",
 ]

@@ -13,12 +13,16 @@ from .exceptions import InvalidParameterError
 from .grid import OccupancyGrid
 from .plan import MapInfo, Plan, RobotPlan, Segment
 
-__all__ = ["ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "ORDERS", "PLANNERS", "POTENTIALS", "PathResult", "find_path",
-           "order_goals", "plan", "random_goals"]
+__all__ = ["DISTANCES", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "ORDERS", "PLANNERS", "POTENTIALS", "PathResult", "find_path",
+           "order_goals", "plan", "random_goals", "solve_tsp"]
 
-#: Goal orderings: ``ga`` the paper's genetic algorithm on straight-line distances, ``nearest``
-#: nearest-neighbour from goal 0, ``given`` the input order.
-ORDERS = ("ga", "nearest", "given")
+#: Goal orderings: ``ga`` the paper's genetic algorithm, ``nearest`` nearest-neighbour from goal
+#: 0, ``given`` the input order, ``exact`` Held-Karp (optimal; up to ``exact_limit`` goals),
+#: ``best`` greedy construction + 2-opt + Or-opt + kicks (the strong heuristic).
+ORDERS = ("ga", "nearest", "given", "exact", "best")
+#: Distances the ordering minimises: ``euclidean`` straight lines (obstacles ignored, as in the
+#: paper), ``geodesic`` shortest 8-connected path lengths at the clearance.
+DISTANCES = ("euclidean", "geodesic")
 #: Segment planners: ``bnm`` the paper's Boundary Node Method, ``astar`` A* on the 8-connected
 #: grid of free cell centres (optimal there), ``theta`` Theta* (any angle), ``exact`` the true
 #: shortest path at the clearance (straight segments and arcs around obstacle corners).
@@ -66,6 +70,12 @@ def _positive(name: str, value: Any) -> float:
     return float(value)
 
 
+def _count(name: str, value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
+        raise InvalidParameterError(f"{name} must be a non-negative integer, got {value!r}", name=name, value=value)
+    return int(value)
+
+
 def _seed(seed: Any) -> int:
     if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or not 0 <= int(seed) < 2**64:
         raise InvalidParameterError(f"seed must be an integer from 0 to 2**64 - 1, got {seed!r}", name="seed", value=seed)
@@ -74,7 +84,8 @@ def _seed(seed: Any) -> int:
 
 def _settings(*, order: str, planner: str, enhance: str, clearance: float, seed: Any, potential: str,
               potential_weight: float, fallback: str, ga: dict[str, Any] | None,
-              exact_time_limit_ms: float = 5000.0) -> dict[str, Any]:
+              exact_time_limit_ms: float = 5000.0, distance: str = "euclidean", exact_limit: int = 15,
+              best_time_limit_ms: float = 1000.0) -> dict[str, Any]:
     unknown = set(ga or {}) - set(GA_DEFAULTS)
     if unknown:
         raise InvalidParameterError(f"unknown GA option(s) {sorted(unknown)} (known: {', '.join(GA_DEFAULTS)})",
@@ -83,7 +94,9 @@ def _settings(*, order: str, planner: str, enhance: str, clearance: float, seed:
                 "enhance": _choice("enhance", enhance, ENHANCERS), "clearance": float(clearance),
                 "potential": _choice("potential", potential, POTENTIALS), "potential_weight": float(potential_weight),
                 "fallback": _choice("fallback", fallback, FALLBACKS), "seed": _seed(seed),
-                "exact_time_limit_ms": _positive("exact_time_limit_ms", exact_time_limit_ms)}
+                "exact_time_limit_ms": _positive("exact_time_limit_ms", exact_time_limit_ms),
+                "distance": _choice("distance", distance, DISTANCES), "exact_limit": _count("exact_limit", exact_limit),
+                "best_time_limit_ms": _positive("best_time_limit_ms", best_time_limit_ms)}
     for key, default in GA_DEFAULTS.items():
         value = (ga or {}).get(key, default)
         kind = float if isinstance(default, float) else int
@@ -98,7 +111,8 @@ def _settings(*, order: str, planner: str, enhance: str, clearance: float, seed:
 def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = "ga", planner: str = "bnm",
          enhance: str = "pem", clearance: float = 0.5, seed: int = 0, robots: int = 1, mode: str = "visit-all",
          robot_radius: float | None = None, potential: str = "paper", potential_weight: float = 0.5,
-         fallback: str = "astar", ga: dict[str, Any] | None = None, exact_time_limit_ms: float = 5000.0) -> Plan:
+         fallback: str = "astar", ga: dict[str, Any] | None = None, exact_time_limit_ms: float = 5000.0,
+         distance: str = "euclidean", exact_limit: int = 15, best_time_limit_ms: float = 1000.0) -> Plan:
     """Plan a shortest collision-free closed tour through ``goals``. The defaults are the
     paper's pipeline: GA ordering, Boundary Node Method, Path Enhancement Method.
 
@@ -110,6 +124,9 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = 
     :param clearance: distance in cells that every point of every path keeps from obstacle
         squares and the map border (0.5: no cutting of obstacle corners).
     :param seed: seed of every random choice; equal seeds give equal plans.
+    :param distance: what the ordering minimises, one of :data:`DISTANCES`.
+    :param exact_limit: most goals ``order="exact"`` accepts (time and memory grow as 2^n).
+    :param best_time_limit_ms: time budget of ``order="best"``.
     :param robots: number of robots (only 1 is available in this version).
     :param mode: ``visit-all`` or ``split`` (the same for one robot).
     :param robot_radius: robot radius in cells, recorded in the plan (default: the clearance).
@@ -127,7 +144,8 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = 
     pts = np.ascontiguousarray(_as_goals(goals), dtype=np.int64).reshape(-1, 2)
     settings = _settings(order=order, planner=planner, enhance=enhance, clearance=clearance, seed=seed,
                          potential=potential, potential_weight=potential_weight, fallback=fallback, ga=ga,
-                         exact_time_limit_ms=exact_time_limit_ms)
+                         exact_time_limit_ms=exact_time_limit_ms, distance=distance, exact_limit=exact_limit,
+                         best_time_limit_ms=best_time_limit_ms)
     settings.update(robot_radius=float(clearance if robot_radius is None else robot_radius),
                     mode=_choice("mode", mode, MODES), robots=int(robots))
     if robots != 1:
@@ -199,18 +217,39 @@ def find_path(grid: OccupancyGrid | str | PathLike[str], start: Any, goal: Any, 
                       optimal_length=raw["optimal_length"])
 
 
-def order_goals(points: Any, *, order: str = "ga", seed: int = 0, ga: dict[str, Any] | None = None) -> list[int]:
+def order_goals(points: Any, *, order: str = "ga", seed: int = 0, ga: dict[str, Any] | None = None,
+                exact_limit: int = 15, best_time_limit_ms: float = 1000.0) -> list[int]:
     """The visiting order of ``points`` ((n, 2) array-like, any real coordinates) as a closed
     tour from point 0 on straight-line distances (obstacles ignored, as in the paper).
 
-    :raises InvalidParameterError: for an unknown method or bad GA options.
+    :raises InvalidParameterError: for an unknown method, bad options, or more points than
+        ``exact_limit`` with ``order="exact"``.
     """
     pts = np.ascontiguousarray(np.asarray(points, dtype=np.float64).reshape(-1, 2))
     if not np.all(np.isfinite(pts)):
         raise InvalidParameterError("points must be finite numbers", name="points", value=None)
     settings = _settings(order=order, planner="astar", enhance="none", clearance=0.0, seed=seed, potential="paper",
-                         potential_weight=0.5, fallback="none", ga=ga)
+                         potential_weight=0.5, fallback="none", ga=ga, exact_limit=exact_limit,
+                         best_time_limit_ms=best_time_limit_ms)
     return list(_core.order_tour(pts, settings))
+
+
+def solve_tsp(distances: Any, *, order: str = "best", seed: int = 0, ga: dict[str, Any] | None = None,
+              exact_limit: int = 15, best_time_limit_ms: float = 1000.0) -> list[int]:
+    """A closed tour from node 0 over a symmetric ``(n, n)`` matrix of non-negative distances.
+
+    :raises InvalidParameterError: for a matrix that is not square, symmetric, finite and
+        non-negative, or bad options.
+    """
+    d = np.ascontiguousarray(np.asarray(distances, dtype=np.float64))
+    if d.ndim != 2 or d.shape[0] != d.shape[1]:
+        raise InvalidParameterError(f"distances must be a square matrix, got shape {d.shape}", name="distances")
+    if not np.all(np.isfinite(d)) or np.any(d < 0) or not np.allclose(d, d.T, rtol=0, atol=1e-9):
+        raise InvalidParameterError("distances must be finite, non-negative and symmetric", name="distances")
+    settings = _settings(order=order, planner="astar", enhance="none", clearance=0.0, seed=seed, potential="paper",
+                         potential_weight=0.5, fallback="none", ga=ga, exact_limit=exact_limit,
+                         best_time_limit_ms=best_time_limit_ms)
+    return list(_core.order_matrix(d, settings))
 
 
 def random_goals(grid: OccupancyGrid | str | PathLike[str], count: int, *, clearance: float = 0.5,

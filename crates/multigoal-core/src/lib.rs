@@ -18,6 +18,7 @@ pub mod error;
 pub mod geometry;
 pub mod goals;
 pub mod grid;
+pub mod ordering;
 pub mod pem;
 pub mod pipeline;
 pub mod potential;

@@ -5,42 +5,18 @@ use std::time::Instant;
 use crate::collision::CollisionModel;
 use crate::error::{PlanError, Result};
 use crate::goals::validate_goals;
-use crate::grid::{Cell, Point};
+use crate::grid::Cell;
 use crate::potential::PotentialKind;
 use crate::search::exact::ExactSettings;
 use crate::segment::SegmentPlanners;
 use crate::solution::{PlanStatus, RobotPlan, Timings, TourPlan};
-use crate::tour::ga::{ga_tour, GaSettings};
-use crate::tour::nearest::nearest_neighbour;
+use crate::ordering::{distance_matrix, order_matrix, Distance, Order};
+use crate::tour::ga::GaSettings;
+use crate::tour::held_karp::DEFAULT_EXACT_LIMIT;
+use crate::tour::local_search::LocalSearchSettings;
 
 fn unknown(name: &'static str, value: &str, choices: &[&str]) -> PlanError {
     PlanError::InvalidParameter { name, message: format!("unknown value {value:?} (choose from {})", choices.join(", ")) }
-}
-
-/// How the visiting order of the goals is chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Order {
-    /// The order in which the goals were given.
-    Given,
-    /// Nearest neighbour on straight-line distances, from goal 0.
-    Nearest,
-    /// The paper's genetic algorithm on straight-line distances.
-    Ga,
-}
-
-impl Order {
-    /// Parses a user-facing name.
-    ///
-    /// # Errors
-    /// [`PlanError::InvalidParameter`] for an unknown name.
-    pub fn parse(name: &str) -> Result<Self> {
-        match name {
-            "given" => Ok(Self::Given),
-            "nearest" => Ok(Self::Nearest),
-            "ga" => Ok(Self::Ga),
-            _ => Err(unknown("order", name, &["ga", "nearest", "given"])),
-        }
-    }
 }
 
 /// Which point-to-point planner connects consecutive goals.
@@ -131,6 +107,8 @@ pub fn parse_potential(name: &str, weight: f64) -> Result<PotentialKind> {
 pub struct TourSettings {
     /// Goal ordering.
     pub order: Order,
+    /// Distances the ordering works on.
+    pub distance: Distance,
     /// Segment planner.
     pub planner: Planner,
     /// Path enhancement.
@@ -143,6 +121,10 @@ pub struct TourSettings {
     pub ga: GaSettings,
     /// Settings of the exact planner (and of taut enhancement).
     pub exact: ExactSettings,
+    /// Largest number of goals `exact` ordering accepts.
+    pub exact_order_limit: usize,
+    /// Budget of the `best` ordering (its seed is replaced by `seed`).
+    pub local_search: LocalSearchSettings,
     /// Seed of every random choice.
     pub seed: u64,
 }
@@ -152,37 +134,18 @@ impl Default for TourSettings {
     fn default() -> Self {
         Self {
             order: Order::Ga,
+            distance: Distance::Euclidean,
             planner: Planner::Bnm,
             enhance: Enhance::Pem,
             potential: PotentialKind::DEFAULT,
             fallback: Some(Planner::AStar),
             ga: GaSettings::default(),
             exact: ExactSettings::default(),
+            exact_order_limit: DEFAULT_EXACT_LIMIT,
+            local_search: LocalSearchSettings::default(),
             seed: 0,
         }
     }
-}
-
-/// The order of the goals under the settings (a closed tour from goal 0).
-///
-/// # Errors
-/// Invalid GA settings.
-pub fn order_goals(goals: &[Cell], settings: &TourSettings) -> Result<Vec<usize>> {
-    let points: Vec<Point> = goals.iter().map(|g| g.centre()).collect();
-    order_points(&points, settings)
-}
-
-/// The order of arbitrary points on straight-line distances (a closed tour from point 0).
-///
-/// # Errors
-/// Invalid GA settings.
-pub fn order_points(points: &[Point], settings: &TourSettings) -> Result<Vec<usize>> {
-    let dist = |a: usize, b: usize| points[a].distance(points[b]);
-    Ok(match settings.order {
-        Order::Given => (0..points.len()).collect(),
-        Order::Nearest => nearest_neighbour(points.len(), dist),
-        Order::Ga => ga_tour(points.len(), &dist, &settings.ga, settings.seed)?,
-    })
 }
 
 /// Plans a closed tour for one robot that starts at the first goal of the tour, visits every
@@ -195,9 +158,12 @@ pub fn plan_tour(model: &CollisionModel, goals: &[Cell], settings: &TourSettings
     let t0 = Instant::now();
     settings.ga.validate()?;
     validate_goals(model, goals, 2)?;
+    let t_distances = Instant::now();
+    let d = distance_matrix(model, goals, settings.distance);
+    let distances_ms = ms(t_distances);
     let t_order = Instant::now();
-    let order = order_goals(goals, settings)?;
-    let mut timings = Timings { order_ms: ms(t_order), ..Timings::default() };
+    let order = order_matrix(&d, goals.len(), settings)?;
+    let mut timings = Timings { distances_ms, order_ms: ms(t_order), ..Timings::default() };
     let mut planners = SegmentPlanners::new(model);
     let mut segments = Vec::with_capacity(order.len());
     for (k, &from) in order.iter().enumerate() {

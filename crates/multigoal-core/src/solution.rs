@@ -107,6 +107,8 @@ pub struct RobotPlan {
 /// Time spent per stage, in milliseconds.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct Timings {
+    /// Distances between goals (the geodesic fields, when asked for).
+    pub distances_ms: f64,
     /// Goal ordering.
     pub order_ms: f64,
     /// Segment planning.

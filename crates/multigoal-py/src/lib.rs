@@ -24,6 +24,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(goals::random_goals, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_tour, m)?)?;
     m.add_function(wrap_pyfunction!(plan::order_tour, m)?)?;
+    m.add_function(wrap_pyfunction!(plan::order_matrix, m)?)?;
     m.add_function(wrap_pyfunction!(verify::check_plan, m)?)?;
     m.add("DEFAULT_MAX_CELLS", multigoal_core::grid::DEFAULT_MAX_CELLS)?;
     Ok(())

@@ -1,6 +1,7 @@
 //! `plan_tour`: the multi-goal pipeline; plans become plain dicts with numpy paths.
 
-use multigoal_core::pipeline::{order_points, plan_tour as core_plan_tour};
+use multigoal_core::ordering::{order_matrix as core_order_matrix, order_points};
+use multigoal_core::pipeline::plan_tour as core_plan_tour;
 use multigoal_core::solution::{RobotPlan, Segment, TourPlan};
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
@@ -30,6 +31,16 @@ pub fn order_tour(py: Python<'_>, points: PyReadonlyArray2<'_, f64>, settings: &
     run(py, move || order_points(&pts, &parsed?))
 }
 
+/// A closed tour from node 0 over a symmetric (n, n) float64 distance matrix.
+#[pyfunction]
+pub fn order_matrix(py: Python<'_>, distances: PyReadonlyArray2<'_, f64>, settings: &Bound<'_, PyDict>) -> PyResult<Vec<usize>> {
+    let view = distances.as_array();
+    let n = view.nrows();
+    let d: Vec<f64> = view.iter().copied().collect();
+    let parsed = tour_settings(settings)?;
+    run(py, move || core_order_matrix(&d, n, &parsed?))
+}
+
 fn plan_to_dict<'py>(py: Python<'py>, plan: &TourPlan) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     out.set_item("status", plan.status.name())?;
@@ -40,6 +51,7 @@ fn plan_to_dict<'py>(py: Python<'py>, plan: &TourPlan) -> PyResult<Bound<'py, Py
     }
     out.set_item("robots", robots)?;
     let t = PyDict::new(py);
+    t.set_item("distances", plan.timings.distances_ms)?;
     t.set_item("order", plan.timings.order_ms)?;
     t.set_item("paths", plan.timings.paths_ms)?;
     t.set_item("enhance", plan.timings.enhance_ms)?;

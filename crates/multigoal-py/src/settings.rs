@@ -1,6 +1,7 @@
 //! Planner settings from a Python dict (keys as in the plan file's `settings`).
 
-use multigoal_core::pipeline::{parse_potential, Enhance, Order, Planner, TourSettings};
+use multigoal_core::ordering::{Distance, Order};
+use multigoal_core::pipeline::{parse_potential, Enhance, Planner, TourSettings};
 use multigoal_core::search::exact::ExactSettings;
 use multigoal_core::tour::ga::GaSettings;
 use pyo3::prelude::*;
@@ -27,6 +28,12 @@ pub fn tour_settings(d: &Bound<'_, PyDict>) -> PyResult<multigoal_core::Result<T
         mutation_rate: get(d, "ga_mutation", base.ga.mutation_rate)?,
     };
     let order = get(d, "order", "ga".to_string())?;
+    let distance = get(d, "distance", "euclidean".to_string())?;
+    let exact_order_limit = get(d, "exact_limit", base.exact_order_limit)?;
+    let local_search = multigoal_core::tour::local_search::LocalSearchSettings {
+        time_limit_ms: get(d, "best_time_limit_ms", base.local_search.time_limit_ms)?,
+        ..base.local_search
+    };
     let planner = get(d, "planner", "bnm".to_string())?;
     let enhance = get(d, "enhance", "pem".to_string())?;
     let potential = get(d, "potential", "paper".to_string())?;
@@ -37,6 +44,9 @@ pub fn tour_settings(d: &Bound<'_, PyDict>) -> PyResult<multigoal_core::Result<T
     Ok((|| {
         Ok(TourSettings {
             order: Order::parse(&order)?,
+            distance: Distance::parse(&distance)?,
+            exact_order_limit,
+            local_search,
             planner: Planner::parse(&planner)?,
             enhance: Enhance::parse(&enhance)?,
             potential: parse_potential(&potential, weight)?,

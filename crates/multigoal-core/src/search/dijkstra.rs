@@ -1,56 +1,128 @@
 //! Dijkstra distance fields on the 8-connected grid of free cell centres.
-
-use std::cmp::Ordering;
-use std::collections::BinaryHeap;
+//!
+//! The queue is a bucket queue with buckets one cell wide. Every move costs at least 1 (the
+//! width of a bucket), so no cell of a bucket can improve another cell of the same bucket:
+//! when a bucket is reached, the labels of its cells are final and they may be settled in any
+//! order. That keeps Dijkstra exact at the cost of breadth-first search.
 
 use crate::collision::CollisionModel;
 use crate::grid::Cell;
 
-#[derive(Clone, Copy, PartialEq)]
-struct Entry {
-    d: f64,
-    index: u32,
-}
-
-impl Eq for Entry {}
-
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.d.total_cmp(&self.d).then(other.index.cmp(&self.index))
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
 /// Shortest 8-connected path length from the nearest of `sources` to every cell
 /// (`f64::INFINITY` where unreachable or not free). Sources that are not free are ignored.
 pub fn distance_field(model: &CollisionModel, sources: &[Cell]) -> Vec<f64> {
+    distance_field_until(model, sources, &[])
+}
+
+/// As [`distance_field`], but stops as soon as every cell of `targets` (row-major indices)
+/// is settled; cells further away may then be left infinite or not final. With no targets it
+/// runs to the end.
+pub fn distance_field_until(model: &CollisionModel, sources: &[Cell], targets: &[usize]) -> Vec<f64> {
     let grid = model.grid();
     let mut dist = vec![f64::INFINITY; grid.cell_count()];
-    let mut open = BinaryHeap::new();
+    let mut settled = vec![false; grid.cell_count()];
+    let mut is_target = vec![false; if targets.is_empty() { 0 } else { grid.cell_count() }];
+    let mut remaining = 0usize;
+    for &t in targets {
+        if !std::mem::replace(&mut is_target[t], true) {
+            remaining += 1;
+        }
+    }
+    let mut buckets: Vec<Vec<u32>> = vec![Vec::new()];
     for &s in sources {
         if model.is_free_cell(s) {
             let i = grid.index(s);
             dist[i] = 0.0;
-            open.push(Entry { d: 0.0, index: i as u32 });
+            buckets[0].push(i as u32);
         }
     }
-    while let Some(Entry { d, index }) = open.pop() {
-        let i = index as usize;
-        if d > dist[i] {
-            continue;
-        }
-        for (j, cost) in model.moves_from(i) {
-            let nd = d + cost;
-            if nd < dist[j] {
-                dist[j] = nd;
-                open.push(Entry { d: nd, index: j as u32 });
+    let mut k = 0;
+    while k < buckets.len() {
+        let bucket = std::mem::take(&mut buckets[k]);
+        for &index in &bucket {
+            let i = index as usize;
+            if std::mem::replace(&mut settled[i], true) {
+                continue;
+            }
+            if !is_target.is_empty() && is_target[i] {
+                remaining -= 1;
+                if remaining == 0 {
+                    return dist;
+                }
+            }
+            let d = dist[i];
+            for (j, cost) in model.moves_from(i) {
+                let nd = d + cost;
+                if nd < dist[j] {
+                    dist[j] = nd;
+                    let b = nd as usize;
+                    if b >= buckets.len() {
+                        buckets.resize_with(b + 1, Vec::new);
+                    }
+                    buckets[b].push(j as u32);
+                }
             }
         }
+        k += 1;
     }
     dist
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::OccupancyGrid;
+    use crate::search::octile;
+    use proptest::prelude::*;
+    use std::collections::BinaryHeap;
+    use std::sync::Arc;
+
+    /// Textbook Dijkstra with a binary heap, for comparison.
+    fn reference(model: &CollisionModel, s: Cell) -> Vec<f64> {
+        let g = model.grid();
+        let mut dist = vec![f64::INFINITY; g.cell_count()];
+        let mut heap = BinaryHeap::new();
+        dist[g.index(s)] = 0.0;
+        heap.push((std::cmp::Reverse(0u64), g.index(s)));
+        while let Some((std::cmp::Reverse(key), i)) = heap.pop() {
+            let d = f64::from_bits(key);
+            if d > dist[i] {
+                continue;
+            }
+            for (j, c) in model.moves_from(i) {
+                if d + c < dist[j] {
+                    dist[j] = d + c;
+                    heap.push((std::cmp::Reverse((d + c).to_bits()), j));
+                }
+            }
+        }
+        dist
+    }
+
+    #[test]
+    fn empty_grid_gives_octile_distances() {
+        let grid = Arc::new(OccupancyGrid::new(9, 7, vec![false; 63], 100).unwrap());
+        let model = CollisionModel::new(grid.clone(), 0.5).unwrap();
+        let field = distance_field(&model, &[Cell::new(2, 3)]);
+        for i in 0..63 {
+            assert!((field[i] - octile(Cell::new(2, 3), grid.cell(i))).abs() < 1e-12);
+        }
+    }
+
+    proptest! {
+        #[test]
+        fn bucket_queue_equals_binary_heap(cells in proptest::collection::vec(proptest::bool::weighted(0.3), 400), s in 0usize..400, t in 0usize..400) {
+            let grid = Arc::new(OccupancyGrid::new(20, 20, cells, 1000).unwrap());
+            let model = CollisionModel::new(grid.clone(), 0.5).unwrap();
+            let src = grid.cell(s);
+            prop_assume!(model.is_free_cell(src));
+            let field = distance_field(&model, &[src]);
+            let expect = reference(&model, src);
+            for (f, e) in field.iter().zip(&expect) {
+                prop_assert!((f - e).abs() < 1e-9 || (f.is_infinite() && e.is_infinite()));
+            }
+            let partial = distance_field_until(&model, &[src], &[t]);
+            prop_assert!((partial[t] - expect[t]).abs() < 1e-9 || (partial[t].is_infinite() && expect[t].is_infinite()));
+        }
+    }
 }

@@ -2,6 +2,8 @@
 //! at goal 0 and returns to it.
 
 pub mod ga;
+pub mod held_karp;
+pub mod local_search;
 pub mod nearest;
 
 /// Length of the closed tour `order` under the distance `dist`.
