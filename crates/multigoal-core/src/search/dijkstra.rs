@@ -104,8 +104,8 @@ mod tests {
         let grid = Arc::new(OccupancyGrid::new(9, 7, vec![false; 63], 100).unwrap());
         let model = CollisionModel::new(grid.clone(), 0.5).unwrap();
         let field = distance_field(&model, &[Cell::new(2, 3)]);
-        for i in 0..63 {
-            assert!((field[i] - octile(Cell::new(2, 3), grid.cell(i))).abs() < 1e-12);
+        for (i, f) in field.iter().enumerate() {
+            assert!((f - octile(Cell::new(2, 3), grid.cell(i))).abs() < 1e-12);
         }
     }
 
