@@ -7,6 +7,7 @@ distances in cells. See the README for the collision model.
 from .api import (DISTANCES, ENHANCERS, FALLBACKS, GA_DEFAULTS, ORDERS, PLANNERS, POTENTIALS, PathResult, find_path,
                   order_goals, plan, random_goals, solve_tsp)
 from .check import CheckProblem, CheckReport, check
+from .compare import CompareRow, compare
 from .exceptions import (GoalFormatError, InternalError, InvalidGoalError, InvalidParameterError, InvalidPointError,
                          MapFileNotFoundError, MapFormatError, MapSizeError, MultigoalError, PlanFormatError)
 from .grid import DEFAULT_MAX_CELLS, OccupancyGrid
@@ -16,8 +17,8 @@ __version__ = "0.1.0"
 
 __all__ = [
     "DEFAULT_MAX_CELLS", "DISTANCES", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "ORDERS", "PLANNERS", "POTENTIALS",
-    "CheckProblem", "CheckReport", "GoalFormatError", "InternalError", "InvalidGoalError", "InvalidParameterError",
+    "CheckProblem", "CheckReport", "CompareRow", "GoalFormatError", "InternalError", "InvalidGoalError", "InvalidParameterError",
     "InvalidPointError", "MapFileNotFoundError", "MapFormatError", "MapSizeError", "MapInfo", "MultigoalError",
     "OccupancyGrid", "PathResult", "Plan", "PlanFormatError", "RobotPlan", "Segment",
-    "check", "find_path", "order_goals", "plan", "random_goals", "solve_tsp",
+    "check", "compare", "find_path", "order_goals", "plan", "random_goals", "solve_tsp",
 ]

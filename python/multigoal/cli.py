@@ -76,7 +76,9 @@ def cmd_plan(args: argparse.Namespace) -> int:
         goals = random_goals(grid, args.random_goals, clearance=args.clearance, seed=args.seed)
     result = make_plan(grid, goals, order=args.order, planner=args.planner, enhance=args.enhance,
                        clearance=args.clearance, seed=args.seed, potential=args.potential,
-                       potential_weight=args.potential_weight, fallback=args.fallback)
+                       potential_weight=args.potential_weight, fallback=args.fallback, distance=args.distance,
+                       exact_limit=args.exact_limit, best_time_limit_ms=args.best_time_ms,
+                       exact_time_limit_ms=args.exact_time_ms)
     out = result.to_json(Path(args.out) / "plan.json")
     print(f"{_summary(result)}\nwrote {out}")
     return EXIT_OK if result.status == "ok" else EXIT_PARTIAL
@@ -87,16 +89,17 @@ def cmd_path(args: argparse.Namespace) -> int:
 
     result = find_path(_load(args), args.start, args.goal, planner=args.planner, enhance=args.enhance,
                        clearance=args.clearance, potential=args.potential, potential_weight=args.potential_weight,
-                       fallback=args.fallback)
+                       fallback=args.fallback, exact_time_limit_ms=args.exact_time_ms)
     found = result.status != "failed"
     if args.json:
         initial = None if result.initial_path is None else result.initial_path.tolist()
         print(json.dumps({"status": result.status, "planner": result.planner, "message": result.message,
-                          "length": result.length if found else None, "path": result.path.tolist(),
-                          "initial_path": initial}))
+                          "length": result.length if found else None, "optimal_length": result.optimal_length,
+                          "path": result.path.tolist(), "initial_path": initial}))
     elif found:
         note = f" ({result.message})" if result.message else ""
-        print(f"{result.planner}: length {result.length:.5f} cells, {len(result.path)} points{note}")
+        exact = "" if result.optimal_length is None else f", exact length {result.optimal_length:.5f}"
+        print(f"{result.planner}: length {result.length:.5f} cells{exact}, {len(result.path)} points{note}")
     else:
         print(f"no path from {args.start} to {args.goal}: {result.message}")
     return EXIT_OK if found else EXIT_PARTIAL
@@ -131,6 +134,56 @@ def cmd_info(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def cmd_tsp(args: argparse.Namespace) -> int:
+    import time
+
+    import numpy as np
+
+    from .api import order_goals, solve_tsp
+    from .io.tsplib import euclidean_length, load_tsp, tsplib_length
+
+    inst = load_tsp(args.file)
+    options = {"order": args.order, "seed": args.seed, "best_time_limit_ms": args.best_time_ms,
+               "exact_limit": args.exact_limit}
+    t = time.perf_counter()
+    if args.tsplib_rounding:
+        diff = inst.coords[:, None, :] - inst.coords[None, :, :]
+        tour = solve_tsp(np.floor(np.hypot(diff[..., 0], diff[..., 1]) + 0.5), **options)
+    else:
+        tour = order_goals(inst.coords, **options)
+    elapsed = (time.perf_counter() - t) * 1e3
+    length = tsplib_length(inst.coords, tour) if args.tsplib_rounding else euclidean_length(inst.coords, tour)
+    doc = {"name": inst.name, "n": inst.dimension, "order": args.order, "seed": args.seed,
+           "rounding": "tsplib" if args.tsplib_rounding else "none", "length": length, "time_ms": elapsed,
+           "tour": [i + 1 for i in tour]}
+    if not args.json:
+        print(f"{inst.name}: {inst.dimension} nodes, order {args.order}, length {length}"
+              f"{' (TSPLIB EUC_2D rounding)' if args.tsplib_rounding else ''}, {elapsed:.1f} ms")
+    print(json.dumps(doc))
+    return EXIT_OK
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    from .api import random_goals
+    from .compare import DEFAULT_COMBINATIONS, compare
+
+    grid = _load(args)
+    goals: Any = args.goals if args.goals is not None else random_goals(grid, args.random_goals,
+                                                                          clearance=args.clearance, seed=args.seed)
+    rows = compare(grid, goals, combinations=args.combination or DEFAULT_COMBINATIONS, seed=args.seed,
+                   clearance=args.clearance)
+    if args.json:
+        print(json.dumps([r.to_dict() for r in rows]))
+    else:
+        print(f"{'combination':<24} {'order+distance+planner+enhance':<34} {'length':>10} {'gap':>8} "
+              f"{'time ms':>9}  status")
+        for r in rows:
+            combo = f"{r.order}+{r.distance}+{r.planner}+{r.enhance}"
+            print(f"{r.name:<24} {combo:<34} {r.length:>10.3f} {100 * r.gap:>7.2f}% {r.time_ms:>9.2f}  {r.status}"
+                  f"{'' if r.valid else ' INVALID'}")
+    return EXIT_OK if all(r.valid and r.status == "ok" for r in rows) else EXIT_PARTIAL
+
+
 def cmd_demo(args: argparse.Namespace) -> int:
     from .demo import format_table, run_demo
 
@@ -151,11 +204,21 @@ def _add_planner(p: argparse.ArgumentParser, *, planner: str, enhance: str, fall
     p.add_argument("--fallback", choices=FALLBACKS, default=fallback,
                    help=f"planner for segments the BNM cannot plan (default {fallback})")
     p.add_argument("--clearance", type=float, default=0.5, help="cells kept from obstacles (default 0.5)")
+    p.add_argument("--exact-time-ms", type=float, default=5000.0,
+                   help="time limit of one exact or taut query in ms (default 5000)")
+
+
+def _add_order(p: argparse.ArgumentParser) -> None:
+    from .api import DISTANCES, ORDERS
+
+    p.add_argument("--order", choices=ORDERS, default="ga", help="goal ordering (default ga)")
+    p.add_argument("--distance", choices=DISTANCES, default="euclidean",
+                   help="what the ordering minimises (default euclidean, as in the paper)")
+    p.add_argument("--exact-limit", type=int, default=15, help="most goals --order exact accepts (default 15)")
+    p.add_argument("--best-time-ms", type=float, default=1000.0, help="time budget of --order best (default 1000)")
 
 
 def _build_parser() -> argparse.ArgumentParser:
-    from .api import ORDERS
-
     parser = _Parser(prog="multigoal", description="Shortest collision-free multi-goal tours on occupancy grids.")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
 
@@ -165,7 +228,7 @@ def _build_parser() -> argparse.ArgumentParser:
     src.add_argument("--goals", help="goal file: CSV (x,y per line), JSON, or MovingAI .scen")
     src.add_argument("--random-goals", type=int, metavar="N", help="N random free, mutually reachable goals")
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--order", choices=ORDERS, default="ga", help="goal ordering (default ga)")
+    _add_order(p)
     _add_planner(p, planner="bnm", enhance="pem", fallback="astar")
     p.add_argument("--out", default=".", help="output folder (default: current)")
     p.set_defaults(func=cmd_plan)
@@ -189,6 +252,29 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--clearance", type=float, default=0.5)
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_info)
+
+    p = sub.add_parser("tsp", help="solve a TSPLIB EUC_2D instance; prints length, time and the tour as JSON")
+    p.add_argument("file", help="TSPLIB .tsp file (EUC_2D)")
+    p.add_argument("--order", choices=("best", "ga", "nearest", "exact", "given"), default="best")
+    p.add_argument("--tsplib-rounding", action="store_true",
+                   help="optimise and report the TSPLIB length (each edge rounded to the nearest integer)")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--best-time-ms", type=float, default=1000.0)
+    p.add_argument("--exact-limit", type=int, default=15)
+    p.add_argument("--json", action="store_true", help="print only the JSON document")
+    p.set_defaults(func=cmd_tsp)
+
+    p = sub.add_parser("compare", help="one problem, several pipelines: tour length, gap to the best, time")
+    _add_map(p)
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--goals", help="goal file: CSV (x,y per line), JSON, or MovingAI .scen")
+    src.add_argument("--random-goals", type=int, metavar="N", help="N random free, mutually reachable goals")
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--clearance", type=float, default=0.5)
+    p.add_argument("--combination", action="append", metavar="NAME|ORDER+DISTANCE+PLANNER+ENHANCE",
+                   help="repeatable; presets: paper, astar, theta, taut, exact (default: all five)")
+    p.add_argument("--json", action="store_true")
+    p.set_defaults(func=cmd_compare)
 
     p = sub.add_parser("demo", help="the paper's scenarios on the bundled workspaces: plans, pictures, a table")
     p.add_argument("--out", default="out/demo", help="output folder (default out/demo)")

@@ -150,6 +150,12 @@ class Plan:
         """All segments of all robots, in order."""
         return [s for r in self.robots for s in r.segments]
 
+    @property
+    def optimal_length(self) -> float:
+        """The plan's length with arcs at their exact length: each segment's
+        ``optimal_length`` where it has one (exact planner, taut enhancement), else ``length``."""
+        return float(sum(s.length if s.optimal_length is None else s.optimal_length for s in self.segments))
+
     def count(self, status: str) -> int:
         """Number of segments with the given status (``ok``, ``fallback``, ``failed``)."""
         return sum(1 for s in self.segments if s.status == status)

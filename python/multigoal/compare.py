@@ -1,0 +1,88 @@
+"""``compare``: one multi-goal problem solved by several pipelines, side by side.
+
+A combination is ``ORDER+DISTANCE+PLANNER+ENHANCE`` (for example ``ga+euclidean+bnm+pem``) or
+the name of a preset. The tour length of a plan is its exact length where the planner reports
+one (``exact``, ``taut``: arcs at their true length), else the length of its polyline; the gap is
+measured against the shortest tour of the run.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from typing import Any, Iterable
+
+from .api import DISTANCES, ENHANCERS, ORDERS, PLANNERS, plan
+from .check import check
+from .exceptions import InvalidParameterError
+from .grid import OccupancyGrid
+
+__all__ = ["DEFAULT_COMBINATIONS", "PRESETS", "CompareRow", "compare", "parse_combination"]
+
+#: Named combinations (order, distance, planner, enhance).
+PRESETS: dict[str, tuple[str, str, str, str]] = {
+    "paper": ("ga", "euclidean", "bnm", "pem"),
+    "astar": ("best", "geodesic", "astar", "none"),
+    "theta": ("best", "geodesic", "theta", "none"),
+    "taut": ("best", "geodesic", "bnm", "taut"),
+    "exact": ("best", "geodesic", "exact", "none"),
+}
+#: What ``compare`` runs when no combination is named.
+DEFAULT_COMBINATIONS = ("paper", "astar", "theta", "taut", "exact")
+
+
+@dataclass(frozen=True)
+class CompareRow:
+    """One combination's result. ``gap`` is relative to the shortest tour of the run."""
+
+    name: str
+    order: str
+    distance: str
+    planner: str
+    enhance: str
+    length: float
+    gap: float
+    time_ms: float
+    status: str
+    fallbacks: int
+    valid: bool
+
+    def to_dict(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
+def parse_combination(text: str) -> tuple[str, tuple[str, str, str, str]]:
+    """A preset name or ``ORDER+DISTANCE+PLANNER+ENHANCE``, as (name, parts).
+
+    :raises InvalidParameterError: naming the bad part.
+    """
+    if text in PRESETS:
+        return text, PRESETS[text]
+    parts = text.split("+")
+    if len(parts) != 4:
+        raise InvalidParameterError(f"combination {text!r} is neither a preset ({', '.join(PRESETS)}) nor "
+                                    "ORDER+DISTANCE+PLANNER+ENHANCE", name="combination", value=text)
+    for part, allowed, what in zip(parts, (ORDERS, DISTANCES, PLANNERS, ENHANCERS),
+                                   ("order", "distance", "planner", "enhance")):
+        if part not in allowed:
+            raise InvalidParameterError(f"combination {text!r}: unknown {what} {part!r} (choose from "
+                                        f"{', '.join(allowed)})", name="combination", value=text)
+    return text, (parts[0], parts[1], parts[2], parts[3])
+
+
+def compare(grid: OccupancyGrid, goals: Any, *, combinations: Iterable[str] = DEFAULT_COMBINATIONS, seed: int = 0,
+            clearance: float = 0.5, **options: Any) -> list[CompareRow]:
+    """Plan the same goals with every combination; every plan is checked by the independent
+    checker. Extra keyword options go to :func:`multigoal.plan`."""
+    parsed = [parse_combination(c) for c in combinations]
+    results = []
+    for name, (order, distance, planner, enhance) in parsed:
+        t = time.perf_counter()
+        p = plan(grid, goals, order=order, distance=distance, planner=planner, enhance=enhance, seed=seed,
+                 clearance=clearance, **options)
+        elapsed = (time.perf_counter() - t) * 1e3
+        results.append((name, order, distance, planner, enhance, p, elapsed, check(grid, p).valid))
+    best = min((r[5].optimal_length for r in results if r[5].status == "ok"), default=float("nan"))
+    return [CompareRow(name, o, d, pl, e, p.optimal_length, p.optimal_length / best - 1.0 if best > 0 else 0.0,
+                       ms, p.status, p.count("fallback"), valid)
+            for name, o, d, pl, e, p, ms, valid in results]
