@@ -14,58 +14,95 @@ pub fn distance_field(model: &CollisionModel, sources: &[Cell]) -> Vec<f64> {
     distance_field_until(model, sources, &[])
 }
 
+
 /// As [`distance_field`], but stops as soon as every cell of `targets` (row-major indices)
 /// is settled; cells further away may then be left infinite or not final. With no targets it
 /// runs to the end.
 pub fn distance_field_until(model: &CollisionModel, sources: &[Cell], targets: &[usize]) -> Vec<f64> {
-    let grid = model.grid();
-    let mut dist = vec![f64::INFINITY; grid.cell_count()];
-    let mut settled = vec![false; grid.cell_count()];
-    let mut is_target = vec![false; if targets.is_empty() { 0 } else { grid.cell_count() }];
-    let mut remaining = 0usize;
-    for &t in targets {
-        if !std::mem::replace(&mut is_target[t], true) {
-            remaining += 1;
-        }
+    let mut field = DistanceField::new(model.grid().cell_count());
+    field.run(model, sources, targets);
+    field.dist
+}
+
+/// A distance field with its work arrays, reusable across runs: only the cells a run touched
+/// are reset, so a worker that computes many fields does not clear the whole map each time.
+#[derive(Debug, Clone)]
+pub struct DistanceField {
+    /// Distances of the last run (`f64::INFINITY` where not reached).
+    pub dist: Vec<f64>,
+    settled: Vec<bool>,
+    touched: Vec<u32>,
+    buckets: Vec<Vec<u32>>,
+}
+
+impl DistanceField {
+    /// Work arrays for grids of `cells` cells.
+    pub fn new(cells: usize) -> Self {
+        Self { dist: vec![f64::INFINITY; cells], settled: vec![false; cells], touched: Vec::new(), buckets: Vec::new() }
     }
-    let mut buckets: Vec<Vec<u32>> = vec![Vec::new()];
-    for &s in sources {
-        if model.is_free_cell(s) {
-            let i = grid.index(s);
-            dist[i] = 0.0;
-            buckets[0].push(i as u32);
+
+    fn reset(&mut self) {
+        for &i in &self.touched {
+            self.dist[i as usize] = f64::INFINITY;
+            self.settled[i as usize] = false;
         }
+        self.touched.clear();
+        self.buckets.iter_mut().for_each(Vec::clear);
     }
-    let mut k = 0;
-    while k < buckets.len() {
-        let bucket = std::mem::take(&mut buckets[k]);
-        for &index in &bucket {
-            let i = index as usize;
-            if std::mem::replace(&mut settled[i], true) {
-                continue;
+
+    fn relax(&mut self, j: usize, nd: f64) {
+        if nd < self.dist[j] {
+            if self.dist[j].is_infinite() {
+                self.touched.push(j as u32);
             }
-            if !is_target.is_empty() && is_target[i] {
-                remaining -= 1;
-                if remaining == 0 {
-                    return dist;
+            self.dist[j] = nd;
+            let b = nd as usize;
+            if b >= self.buckets.len() {
+                self.buckets.resize_with(b + 1, Vec::new);
+            }
+            self.buckets[b].push(j as u32);
+        }
+    }
+
+    /// Computes the field from `sources`, stopping once every target (row-major index) is
+    /// settled (no targets: the whole reachable map).
+    pub fn run(&mut self, model: &CollisionModel, sources: &[Cell], targets: &[usize]) {
+        self.reset();
+        let grid = model.grid();
+        let mut remaining: Vec<usize> = targets.to_vec();
+        remaining.sort_unstable();
+        remaining.dedup();
+        let mut left = remaining.len();
+        for &s in sources {
+            if model.is_free_cell(s) {
+                self.relax(grid.index(s), 0.0);
+            }
+        }
+        let mut k = 0;
+        while k < self.buckets.len() {
+            let bucket = std::mem::take(&mut self.buckets[k]);
+            for &index in &bucket {
+                let i = index as usize;
+                if std::mem::replace(&mut self.settled[i], true) {
+                    continue;
                 }
-            }
-            let d = dist[i];
-            for (j, cost) in model.moves_from(i) {
-                let nd = d + cost;
-                if nd < dist[j] {
-                    dist[j] = nd;
-                    let b = nd as usize;
-                    if b >= buckets.len() {
-                        buckets.resize_with(b + 1, Vec::new);
+                if left > 0 && remaining.binary_search(&i).is_ok() {
+                    left -= 1;
+                    if left == 0 {
+                        self.buckets[k] = bucket;
+                        return;
                     }
-                    buckets[b].push(j as u32);
+                }
+                let d = self.dist[i];
+                for (j, cost) in model.moves_from(i) {
+                    self.relax(j, d + cost);
                 }
             }
+            self.buckets[k] = bucket;
+            self.buckets[k].clear();
+            k += 1;
         }
-        k += 1;
     }
-    dist
 }
 
 #[cfg(test)]

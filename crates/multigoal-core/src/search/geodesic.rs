@@ -2,7 +2,7 @@
 
 use rayon::prelude::*;
 
-use super::dijkstra::distance_field_until;
+use super::dijkstra::DistanceField;
 use crate::collision::CollisionModel;
 use crate::grid::Cell;
 
@@ -19,14 +19,17 @@ pub fn geodesic_matrix(model: &CollisionModel, goals: &[Cell]) -> Vec<f64> {
     let index = |c: Cell| grid.contains(c.x, c.y).then(|| grid.index(c));
     let rows: Vec<Vec<f64>> = (0..n)
         .into_par_iter()
-        .map(|i| {
-            let later: Vec<usize> = goals[i + 1..].iter().filter_map(|&g| index(g)).collect();
-            if later.is_empty() {
-                return vec![];
-            }
-            let field = distance_field_until(model, &[goals[i]], &later);
-            goals[i + 1..].iter().map(|&g| index(g).map_or(f64::INFINITY, |k| field[k])).collect()
-        })
+        .map_init(
+            || DistanceField::new(grid.cell_count()),
+            |field, i| {
+                let later: Vec<usize> = goals[i + 1..].iter().filter_map(|&g| index(g)).collect();
+                if later.is_empty() {
+                    return vec![];
+                }
+                field.run(model, &[goals[i]], &later);
+                goals[i + 1..].iter().map(|&g| index(g).map_or(f64::INFINITY, |k| field.dist[k])).collect()
+            },
+        )
         .collect();
     let mut d = vec![0.0; n * n];
     for (i, row) in rows.iter().enumerate() {
