@@ -5,7 +5,7 @@
 //! when a bucket is reached, the labels of its cells are final and they may be settled in any
 //! order. That keeps Dijkstra exact at the cost of breadth-first search.
 
-use crate::collision::CollisionModel;
+use crate::collision::{CollisionModel, DIRECTIONS};
 use crate::grid::Cell;
 
 /// Shortest 8-connected path length from the nearest of `sources` to every cell
@@ -31,6 +31,7 @@ pub struct DistanceField {
     /// Distances of the last run (`f64::INFINITY` where not reached).
     pub dist: Vec<f64>,
     settled: Vec<bool>,
+    target: Vec<bool>,
     touched: Vec<u32>,
     buckets: Vec<Vec<u32>>,
 }
@@ -38,7 +39,7 @@ pub struct DistanceField {
 impl DistanceField {
     /// Work arrays for grids of `cells` cells.
     pub fn new(cells: usize) -> Self {
-        Self { dist: vec![f64::INFINITY; cells], settled: vec![false; cells], touched: Vec::new(), buckets: Vec::new() }
+        Self { dist: vec![f64::INFINITY; cells], settled: vec![false; cells], target: vec![false; cells], touched: Vec::new(), buckets: Vec::new() }
     }
 
     fn reset(&mut self) {
@@ -69,38 +70,48 @@ impl DistanceField {
     pub fn run(&mut self, model: &CollisionModel, sources: &[Cell], targets: &[usize]) {
         self.reset();
         let grid = model.grid();
-        let mut remaining: Vec<usize> = targets.to_vec();
-        remaining.sort_unstable();
-        remaining.dedup();
-        let mut left = remaining.len();
+        let mut left = 0usize;
+        for &t in targets {
+            if !std::mem::replace(&mut self.target[t], true) {
+                left += 1;
+            }
+        }
         for &s in sources {
             if model.is_free_cell(s) {
                 self.relax(grid.index(s), 0.0);
             }
         }
+        let width = grid.width() as isize;
+        let offsets: [isize; 8] = DIRECTIONS.map(|(dx, dy)| dy as isize * width + dx as isize);
+        let costs: [f64; 8] = DIRECTIONS.map(|(dx, dy)| if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 });
         let mut k = 0;
-        while k < self.buckets.len() {
+        'buckets: while k < self.buckets.len() {
             let bucket = std::mem::take(&mut self.buckets[k]);
             for &index in &bucket {
                 let i = index as usize;
                 if std::mem::replace(&mut self.settled[i], true) {
                     continue;
                 }
-                if left > 0 && remaining.binary_search(&i).is_ok() {
+                if self.target[i] {
                     left -= 1;
                     if left == 0 {
                         self.buckets[k] = bucket;
-                        return;
+                        break 'buckets;
                     }
                 }
-                let d = self.dist[i];
-                for (j, cost) in model.moves_from(i) {
-                    self.relax(j, d + cost);
+                let (d, mask) = (self.dist[i], model.move_mask_of(i));
+                for dir in 0..8 {
+                    if mask & (1 << dir) != 0 {
+                        self.relax((i as isize + offsets[dir]) as usize, d + costs[dir]);
+                    }
                 }
             }
             self.buckets[k] = bucket;
             self.buckets[k].clear();
             k += 1;
+        }
+        for &t in targets {
+            self.target[t] = false;
         }
     }
 }
