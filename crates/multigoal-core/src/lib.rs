@@ -28,6 +28,7 @@ pub mod solution;
 pub mod taut;
 pub mod tour;
 pub mod verify;
+pub mod verify_fleet;
 
 pub use error::{PlanError, PointProblem, Result};
 pub use grid::{Cell, OccupancyGrid, Point};
