@@ -91,10 +91,10 @@ def test_demo_writes_plans_pictures_and_table(capsys, tmp_path):
     assert code == 0, err
     from multigoal.demo import demo_scenarios
 
-    for name, map_name, goals in demo_scenarios():
+    for name, map_name, goals, robots in demo_scenarios():
         plan = multigoal.Plan.from_json(tmp_path / name / "plan.json")
         assert multigoal.check(multigoal.data.load(map_name), plan).valid
-        assert len(plan.goals) == (20 if goals is None else len(goals))
+        assert len(plan.goals) == (20 if goals is None else len(goals)) and len(plan.robots) == robots
         assert (plan.settings["order"], plan.settings["planner"], plan.settings["enhance"]) == ("ga", "bnm", "pem")
         assert (tmp_path / name / "plan.png").stat().st_size > 10_000
         assert name in out

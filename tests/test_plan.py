@@ -168,7 +168,7 @@ class TestGoalErrors:
 
     def test_bad_options(self, corridor):
         for kwargs, name in [({"order": "magic"}, "order"), ({"planner": "rrt"}, "planner"), ({"seed": -1}, "seed"),
-                             ({"robots": 3}, "robots"), ({"clearance": -1}, "clearance"), ({"mode": "x"}, "mode")]:
+                             ({"robots": -1}, "robots"), ({"objective": "fast", "robots": 2}, "objective"), ({"clearance": -1}, "clearance"), ({"mode": "x"}, "mode")]:
             with pytest.raises(multigoal.InvalidParameterError) as info:
                 multigoal.plan(corridor, [[0, 0], [8, 4]], **kwargs)
             assert info.value.name == name

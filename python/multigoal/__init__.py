@@ -6,7 +6,7 @@ distances in cells. See the README for the collision model.
 
 from .api import (DISTANCES, ENHANCERS, FALLBACKS, GA_DEFAULTS, ORDERS, PLANNERS, POTENTIALS, PathResult, find_path,
                   order_goals, plan, random_goals, solve_tsp)
-from .check import CheckProblem, CheckReport, check
+from .check import CheckProblem, CheckReport, check, check_fleet
 from .compare import CompareRow, compare
 from .exceptions import (GoalFormatError, InternalError, InvalidGoalError, InvalidParameterError, InvalidPointError,
                          MapFileNotFoundError, MapFormatError, MapSizeError, MultigoalError, PlanFormatError)
@@ -20,5 +20,5 @@ __all__ = [
     "CheckProblem", "CheckReport", "CompareRow", "GoalFormatError", "InternalError", "InvalidGoalError", "InvalidParameterError",
     "InvalidPointError", "MapFileNotFoundError", "MapFormatError", "MapSizeError", "MapInfo", "MultigoalError",
     "OccupancyGrid", "PathResult", "Plan", "PlanFormatError", "RobotPlan", "Segment",
-    "check", "compare", "find_path", "order_goals", "plan", "random_goals", "solve_tsp",
+    "check", "check_fleet", "compare", "find_path", "order_goals", "plan", "random_goals", "solve_tsp",
 ]

@@ -35,7 +35,10 @@ ENHANCERS = ("pem", "taut", "none")
 POTENTIALS = ("paper", "euclidean", "literal")
 #: Planner that re-plans a failed segment; ``none`` leaves it failed.
 FALLBACKS = ("astar", "theta", "none")
+#: Fleet modes: every robot visits every goal (the paper), or the goals are shared out.
 MODES = ("visit-all", "split")
+#: Allocation objectives of ``split``.
+OBJECTIVES = ("makespan", "sum")
 #: The genetic algorithm's defaults (keys of the ``ga`` option). ``generations`` and ``stall``
 #: of 0 mean a budget that grows with the number of goals n: max(600, 60 n) generations,
 #: stopping after max(150, 12 n) without improvement.
@@ -90,6 +93,10 @@ def _settings(*, order: str, planner: str, enhance: str, clearance: float, seed:
     if unknown:
         raise InvalidParameterError(f"unknown GA option(s) {sorted(unknown)} (known: {', '.join(GA_DEFAULTS)})",
                                     name="ga", value=ga)
+    if isinstance(clearance, bool) or not isinstance(clearance, (int, float, np.integer, np.floating)) or not (
+            np.isfinite(clearance) and clearance >= 0):
+        raise InvalidParameterError(f"invalid clearance: {clearance!r} (must be a finite number of cells >= 0)",
+                                    name="clearance", value=clearance)
     settings = {"order": _choice("order", order, ORDERS), "planner": _choice("planner", planner, PLANNERS),
                 "enhance": _choice("enhance", enhance, ENHANCERS), "clearance": float(clearance),
                 "potential": _choice("potential", potential, POTENTIALS), "potential_weight": float(potential_weight),
@@ -112,7 +119,9 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = 
          enhance: str = "pem", clearance: float = 0.5, seed: int = 0, robots: int = 1, mode: str = "visit-all",
          robot_radius: float | None = None, potential: str = "paper", potential_weight: float = 0.5,
          fallback: str = "astar", ga: dict[str, Any] | None = None, exact_time_limit_ms: float = 5000.0,
-         distance: str = "euclidean", exact_limit: int = 15, best_time_limit_ms: float = 1000.0) -> Plan:
+         distance: str = "euclidean", exact_limit: int = 15, best_time_limit_ms: float = 1000.0,
+         starts: Any = None, objective: str = "makespan", open_tours: bool = False,
+         fleet: bool | None = None) -> Plan:
     """Plan a shortest collision-free closed tour through ``goals``. The defaults are the
     paper's pipeline: GA ordering, Boundary Node Method, Path Enhancement Method.
 
@@ -127,9 +136,17 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = 
     :param distance: what the ordering minimises, one of :data:`DISTANCES`.
     :param exact_limit: most goals ``order="exact"`` accepts (time and memory grow as 2^n).
     :param best_time_limit_ms: time budget of ``order="best"``.
-    :param robots: number of robots (only 1 is available in this version).
-    :param mode: ``visit-all`` or ``split`` (the same for one robot).
-    :param robot_radius: robot radius in cells, recorded in the plan (default: the clearance).
+    :param robots: number of robots; more than one (or ``starts``) plans a fleet.
+    :param mode: fleets: ``visit-all`` (every robot visits every goal, the paper) or ``split``
+        (the goals are allocated among the robots).
+    :param robot_radius: robot radius in cells (default: the clearance); robots of a fleet keep
+        twice this distance from each other at every moment.
+    :param starts: fleets: ``(m, 2)`` start cells or a goal-format file of them (default:
+        ``robots`` seeded random free cells).
+    :param objective: split mode: ``makespan`` or ``sum`` of route lengths.
+    :param open_tours: split mode: routes end at their last goal instead of returning.
+    :param fleet: force (True) the fleet planner, with timed trajectories, even for one robot;
+        by default it is used for more than one robot or when ``starts`` are given.
     :param potential: BNM potential, one of :data:`POTENTIALS`; ``potential_weight`` is its w.
     :param fallback: planner for segments the BNM cannot plan (status ``fallback``), or ``none``.
     :param ga: overrides of :data:`GA_DEFAULTS`.
@@ -146,12 +163,24 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = 
                          potential=potential, potential_weight=potential_weight, fallback=fallback, ga=ga,
                          exact_time_limit_ms=exact_time_limit_ms, distance=distance, exact_limit=exact_limit,
                          best_time_limit_ms=best_time_limit_ms)
-    settings.update(robot_radius=float(clearance if robot_radius is None else robot_radius),
-                    mode=_choice("mode", mode, MODES), robots=int(robots))
-    if robots != 1:
-        raise InvalidParameterError(f"robots={robots}: only single-robot planning is available in this version",
-                                    name="robots", value=robots)
-    raw = _core.plan_tour(g.model(clearance), pts, settings)
+    radius = float(clearance if robot_radius is None else robot_radius)
+    if not (np.isfinite(radius) and radius >= 0):
+        raise InvalidParameterError(f"robot_radius must be a non-negative number of cells, got {robot_radius!r}",
+                                    name="robot_radius", value=robot_radius)
+    settings.update(robot_radius=radius, mode=_choice("mode", mode, MODES), robots=_count("robots", robots))
+    if starts is None and settings["robots"] == 1 and not fleet:
+        raw = _core.plan_tour(g.model(clearance), pts, settings)
+        return _plan_from_core(g, pts, settings, raw)
+    first = _as_goals(starts) if starts is not None else np.zeros((0, 2), dtype=np.int64)
+    first = np.ascontiguousarray(first, dtype=np.int64).reshape(-1, 2)
+    if starts is not None and robots not in (1, len(first)):
+        raise InvalidParameterError(f"robots={robots} but {len(first)} starts were given", name="robots", value=robots)
+    settings.update(robots=len(first) or settings["robots"], objective=_choice("objective", objective, OBJECTIVES),
+                    open=bool(open_tours))
+    if settings["robots"] < 1:
+        raise InvalidParameterError("a fleet needs at least one robot", name="robots", value=robots)
+    raw = _core.plan_fleet(g.model(clearance), pts, first, settings["robots"], settings)
+    settings["starts"] = raw["starts"].tolist()
     return _plan_from_core(g, pts, settings, raw)
 
 
@@ -163,7 +192,7 @@ def _plan_from_core(grid: OccupancyGrid, goals: np.ndarray, settings: dict[str, 
                             initial_path=s["initial_path"], optimal_length=s["optimal_length"])
                     for s in r["segments"]]
         robots.append(RobotPlan(id=r["id"], start=r["start"], tour=list(r["tour"]), length=r["length"],
-                                segments=segments))
+                                segments=segments, trajectory=r.get("trajectory")))
     info = MapInfo(source=grid.source, width=grid.width, height=grid.height, resolution=grid.resolution,
                    origin=grid.origin)
     return Plan(map=info, settings=settings, goals=goals, status=raw["status"], length=raw["length"], robots=robots,

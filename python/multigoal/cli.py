@@ -58,6 +58,12 @@ def _add_map(p: argparse.ArgumentParser) -> None:
 
 
 def _summary(plan: Any) -> str:
+    if len(plan.robots) > 1 or plan.settings.get("starts") is not None:
+        failed_robots = sorted({r.id for r in plan.robots for s in r.segments if s.status == "failed"})
+        note = f", robots that could not be planned: {failed_robots}" if failed_robots else ""
+        return (f"{len(plan.robots)} robots, {len(plan.goals)} goals, mode {plan.settings['mode']}: status "
+                f"{plan.status}, makespan {plan.makespan:.3f}, sum of lengths {plan.length:.3f} cells, "
+                f"{plan.count('failed')} failed segments{note}, {plan.timings_ms.get('total', 0.0):.2f} ms")
     n_seg = len(plan.segments)
     failed, fallback = plan.count("failed"), plan.count("fallback")
     s = plan.settings
@@ -78,7 +84,8 @@ def cmd_plan(args: argparse.Namespace) -> int:
                        clearance=args.clearance, seed=args.seed, potential=args.potential,
                        potential_weight=args.potential_weight, fallback=args.fallback, distance=args.distance,
                        exact_limit=args.exact_limit, best_time_limit_ms=args.best_time_ms,
-                       exact_time_limit_ms=args.exact_time_ms)
+                       exact_time_limit_ms=args.exact_time_ms, robots=args.robots, mode=args.mode, starts=args.starts,
+                       objective=args.objective, open_tours=args.open, robot_radius=args.robot_radius)
     out = result.to_json(Path(args.out) / "plan.json")
     print(f"{_summary(result)}\nwrote {out}")
     return EXIT_OK if result.status == "ok" else EXIT_PARTIAL
@@ -109,7 +116,7 @@ def cmd_check(args: argparse.Namespace) -> int:
     from .check import check
     from .plan import Plan
 
-    report = check(_load(args), Plan.from_json(args.plan))
+    report = check(_load(args), Plan.from_json(args.plan), fleet=args.fleet)
     if args.json:
         print(json.dumps(report.to_dict()))
     elif report.valid:
@@ -230,6 +237,13 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--seed", type=int, default=0)
     _add_order(p)
     _add_planner(p, planner="bnm", enhance="pem", fallback="astar")
+    p.add_argument("--robots", type=int, default=1, help="number of robots (a fleet when more than 1)")
+    p.add_argument("--mode", choices=("visit-all", "split"), default="visit-all",
+                   help="fleets: every robot visits every goal (the paper), or the goals are shared out")
+    p.add_argument("--starts", help="fleets: file of start cells (same formats as --goals)")
+    p.add_argument("--objective", choices=("makespan", "sum"), default="makespan", help="split mode objective")
+    p.add_argument("--open", action="store_true", help="split mode: routes end at their last goal")
+    p.add_argument("--robot-radius", type=float, help="robot radius in cells (default: the clearance)")
     p.add_argument("--out", default=".", help="output folder (default: current)")
     p.set_defaults(func=cmd_plan)
 
@@ -244,6 +258,8 @@ def _build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("check", help="validate a plan file against a map (exit 0 valid, 1 not)")
     _add_map(p)
     p.add_argument("plan", help="plan.json")
+    p.add_argument("--fleet", action="store_true",
+                   help="also check the trajectories in continuous time (automatic when the plan has them)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_check)
 

@@ -1,7 +1,8 @@
 """``multigoal demo``: the paper's single-robot scenarios on the bundled workspaces.
 
 Each of the three 67x109 environments with 20 random goals (Figures 9-11 of the paper), and
-the three Table 2 goal sets on the 48x44 workspace, planned with the paper's pipeline
+the three Table 2 goal sets on the 48x44 workspace, for one robot and for five robots in the
+paper's visit-all mode (Figure 13), planned with the paper's pipeline
 (GA ordering, BNM, PEM), checked by the independent checker, written as ``plan.json`` plus a
 picture like Figure 9.
 """
@@ -28,6 +29,7 @@ class DemoRow:
 
     name: str
     goals: int
+    robots: int
     ifp_length: float
     pem_length: float
     time_ms: float
@@ -47,20 +49,22 @@ def initial_length(result: Plan) -> float:
     return total
 
 
-def demo_scenarios(seed: int = 0) -> list[tuple[str, str, np.ndarray | None]]:
-    """(scenario name, bundled map, goals or None for 20 random goals)."""
-    out: list[tuple[str, str, np.ndarray | None]] = [(f"env{k}-20-goals", f"paper-env{k}.map", None) for k in (1, 2, 3)]
-    out += [(f"table2-{s}", "paper-48x44.map", table2_goals(s)) for s in TABLE2_SCENARIOS]
+def demo_scenarios(seed: int = 0) -> list[tuple[str, str, np.ndarray | None, int]]:
+    """(scenario name, bundled map, goals or None for 20 random goals, robots)."""
+    out: list[tuple[str, str, np.ndarray | None, int]] = [
+        (f"env{k}-20-goals", f"paper-env{k}.map", None, 1) for k in (1, 2, 3)]
+    out += [(f"table2-{s}", "paper-48x44.map", table2_goals(s), 1) for s in TABLE2_SCENARIOS]
+    out += [(f"table2-{s}-5-robots", "paper-48x44.map", table2_goals(s), 5) for s in TABLE2_SCENARIOS]
     return out
 
 
 def run_demo(out: Path, *, seed: int = 0, pictures: bool = True) -> list[DemoRow]:
     """Plan, check and write every demo scenario under ``out/<scenario>/``."""
     rows = []
-    for name, map_name, goals in demo_scenarios(seed):
+    for name, map_name, goals, robots in demo_scenarios(seed):
         grid = data.load(map_name)
         targets = random_goals(grid, 20, seed=seed) if goals is None else goals
-        result = plan(grid, targets, seed=seed)
+        result = plan(grid, targets, seed=seed, robots=robots, mode="visit-all")
         report = check(grid, result)
         folder = out / name
         plan_file = result.to_json(folder / "plan.json")
@@ -69,16 +73,16 @@ def run_demo(out: Path, *, seed: int = 0, pictures: bool = True) -> list[DemoRow
             from .plot import plot_plan, save_figure
 
             picture = save_figure(plot_plan(grid, result, title=f"{name} ({map_name})"), folder / "plan.png")
-        rows.append(DemoRow(name, len(targets), initial_length(result), result.length,
+        rows.append(DemoRow(name, len(targets), robots, initial_length(result), result.length,
                             result.timings_ms["total"], result.count("fallback"), report.valid, plan_file, picture))
     return rows
 
 
 def format_table(rows: list[DemoRow]) -> list[str]:
     """The demo's table as text lines."""
-    lines = [f"{'scenario':<16} {'goals':>5} {'IFP length':>11} {'PEM length':>11} {'time ms':>8} {'fallback':>8}  check",
-             "-" * 72]
+    lines = [f"{'scenario':<24} {'goals':>5} {'robots':>6} {'IFP length':>11} {'PEM length':>11} {'time ms':>8} "
+             f"{'fallback':>8}  check", "-" * 88]
     for r in rows:
-        lines.append(f"{r.name:<16} {r.goals:>5} {r.ifp_length:>11.2f} {r.pem_length:>11.2f} {r.time_ms:>8.2f} "
-                     f"{r.fallbacks:>8}  {'valid' if r.valid else 'INVALID'}")
+        lines.append(f"{r.name:<24} {r.goals:>5} {r.robots:>6} {r.ifp_length:>11.2f} {r.pem_length:>11.2f} "
+                     f"{r.time_ms:>8.2f} {r.fallbacks:>8}  {'valid' if r.valid else 'INVALID'}")
     return lines

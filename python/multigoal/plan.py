@@ -151,6 +151,12 @@ class Plan:
         return [s for r in self.robots for s in r.segments]
 
     @property
+    def makespan(self) -> float:
+        """Time at which the last robot arrives (fleets; 0 without trajectories)."""
+        ends = [float(r.trajectory[-1, 0]) for r in self.robots if r.trajectory is not None and len(r.trajectory)]
+        return max(ends, default=0.0)
+
+    @property
     def optimal_length(self) -> float:
         """The plan's length with arcs at their exact length: each segment's
         ``optimal_length`` where it has one (exact planner, taut enhancement), else ``length``."""

@@ -15,6 +15,7 @@
 pub mod bnm;
 pub mod collision;
 pub mod error;
+pub mod fleet;
 pub mod geometry;
 pub mod goals;
 pub mod grid;

@@ -172,7 +172,7 @@ pub fn plan_tour(model: &CollisionModel, goals: &[Cell], settings: &TourSettings
     }
     let length = segments.iter().map(|s| s.length).sum();
     let status = PlanStatus::from_segments(&segments);
-    let robot = RobotPlan { id: 0, start: goals[order[0]].centre(), tour: order, segments, length };
+    let robot = RobotPlan { id: 0, start: goals[order[0]].centre(), tour: order, segments, length, trajectory: None };
     timings.total_ms = ms(t0);
     Ok(TourPlan { status, goals: goals.to_vec(), robots: vec![robot], length, timings })
 }

@@ -102,6 +102,8 @@ pub struct RobotPlan {
     pub segments: Vec<Segment>,
     /// Sum of segment lengths.
     pub length: f64,
+    /// Timed positions `(t, point)`, piecewise linear, parked after the last (fleets).
+    pub trajectory: Option<Vec<(f64, Point)>>,
 }
 
 /// Time spent per stage, in milliseconds.

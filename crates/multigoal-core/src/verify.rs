@@ -158,8 +158,8 @@ fn close(a: f64, b: f64) -> bool {
 /// Checks a tour plan against the map: every segment and initial path collision-free at
 /// `clearance`, segments contiguous, reported lengths true, every goal visited, tours closed.
 /// With `visit_all`, every robot must visit every goal; otherwise every goal must be visited by
-/// some robot.
-pub fn check_plan(grid: &OccupancyGrid, clearance: f64, plan: &TourPlan, visit_all: bool) -> CheckReport {
+/// some robot. With `closed`, every robot's route must end where it started.
+pub fn check_plan(grid: &OccupancyGrid, clearance: f64, plan: &TourPlan, visit_all: bool, closed: bool) -> CheckReport {
     let mut report = CheckReport::default();
     let goals: Vec<Point> = plan.goals.iter().map(|g| g.centre()).collect();
     for (i, g) in goals.iter().enumerate() {
@@ -169,7 +169,7 @@ pub fn check_plan(grid: &OccupancyGrid, clearance: f64, plan: &TourPlan, visit_a
     }
     let mut visits = vec![0usize; goals.len()];
     for robot in &plan.robots {
-        check_robot(grid, clearance, robot, &goals, &mut visits, visit_all, &mut report);
+        check_robot(grid, clearance, robot, &goals, &mut visits, (visit_all, closed), &mut report);
     }
     for (i, &v) in visits.iter().enumerate() {
         if v == 0 {
@@ -183,7 +183,7 @@ pub fn check_plan(grid: &OccupancyGrid, clearance: f64, plan: &TourPlan, visit_a
     report
 }
 
-fn check_robot(grid: &OccupancyGrid, clearance: f64, robot: &crate::solution::RobotPlan, goals: &[Point], visits: &mut [usize], visit_all: bool, report: &mut CheckReport) {
+fn check_robot(grid: &OccupancyGrid, clearance: f64, robot: &crate::solution::RobotPlan, goals: &[Point], visits: &mut [usize], (visit_all, closed): (bool, bool), report: &mut CheckReport) {
     let r = Some(robot.id);
     let mut at = robot.start;
     let mut reached = Vec::new();
@@ -220,7 +220,7 @@ fn check_robot(grid: &OccupancyGrid, clearance: f64, robot: &crate::solution::Ro
             report.add(r, s, "length", format!("reported length {} but the path is {len} long", seg.length));
         }
     }
-    if (at.x - robot.start.x).abs() > 1e-6 || (at.y - robot.start.y).abs() > 1e-6 {
+    if closed && ((at.x - robot.start.x).abs() > 1e-6 || (at.y - robot.start.y).abs() > 1e-6) {
         report.add(r, None, "tour", format!("tour ends at ({}, {}), not back at the start ({}, {})", at.x, at.y, robot.start.x, robot.start.y));
     }
     check_tour_visits(robot, goals.len(), &reached, visit_all, report);

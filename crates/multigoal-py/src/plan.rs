@@ -10,7 +10,9 @@ use pyo3::types::{PyDict, PyList};
 use crate::convert::{array_to_cells, array_to_points, points_to_array};
 use crate::errors::run;
 use crate::grid::PyCollisionModel;
-use crate::settings::tour_settings;
+use crate::settings::{fleet_settings, tour_settings};
+use multigoal_core::fleet::{default_starts, plan_fleet_tours};
+use numpy::PyArrayMethods;
 
 /// Plans a closed single-robot tour through `goals` ((n, 2) int64) with the settings dict.
 #[pyfunction]
@@ -39,6 +41,24 @@ pub fn order_matrix(py: Python<'_>, distances: PyReadonlyArray2<'_, f64>, settin
     let d: Vec<f64> = view.iter().copied().collect();
     let parsed = tour_settings(settings)?;
     run(py, move || core_order_matrix(&d, n, &parsed?))
+}
+
+/// Plans a fleet through `goals` from `starts` ((m, 2) int64; empty: `robots` default
+/// starts) with the settings dict (its `mode`, `objective`, `open`, `robot_radius` keys too).
+#[pyfunction]
+pub fn plan_fleet<'py>(py: Python<'py>, model: &PyCollisionModel, goals: PyReadonlyArray2<'_, i64>, starts: PyReadonlyArray2<'_, i64>, robots: usize, settings: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
+    let m = model.inner.clone();
+    let cells = array_to_cells(&goals);
+    let given = array_to_cells(&starts);
+    let parsed = fleet_settings(settings)?;
+    let (plan, starts) = run(py, move || {
+        let settings = parsed?;
+        let starts = if given.is_empty() { default_starts(&m, &cells, robots, settings.radius, settings.tour.seed)? } else { given };
+        Ok((plan_fleet_tours(&m, &cells, &starts, &settings)?, starts))
+    })?;
+    let out = plan_to_dict(py, &plan)?;
+    out.set_item("starts", crate::convert::cells_to_array(py, &starts)?)?;
+    Ok(out)
 }
 
 fn plan_to_dict<'py>(py: Python<'py>, plan: &TourPlan) -> PyResult<Bound<'py, PyDict>> {
@@ -71,6 +91,13 @@ fn robot_to_dict<'py>(py: Python<'py>, robot: &RobotPlan) -> PyResult<Bound<'py,
         segments.append(segment_to_dict(py, s)?)?;
     }
     out.set_item("segments", segments)?;
+    match &robot.trajectory {
+        Some(t) => {
+            let flat: Vec<f64> = t.iter().flat_map(|(time, p)| [*time, p.x, p.y]).collect();
+            out.set_item("trajectory", numpy::PyArray1::from_vec(py, flat).reshape([t.len(), 3])?)?;
+        }
+        None => out.set_item("trajectory", py.None())?,
+    }
     Ok(out)
 }
 

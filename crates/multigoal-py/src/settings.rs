@@ -57,3 +57,20 @@ pub fn tour_settings(d: &Bound<'_, PyDict>) -> PyResult<multigoal_core::Result<T
         })
     })())
 }
+
+/// Fleet settings: the tour settings plus `mode`, `objective`, `open`, `robot_radius`.
+pub fn fleet_settings(d: &Bound<'_, PyDict>) -> PyResult<multigoal_core::Result<multigoal_core::fleet::FleetSettings>> {
+    use multigoal_core::fleet::{prioritized::FleetBudget, FleetMode, FleetSettings};
+    use multigoal_core::tour::allocate::Objective;
+    let tour = tour_settings(d)?;
+    let mode = get(d, "mode", "visit-all".to_string())?;
+    let objective = get(d, "objective", "makespan".to_string())?;
+    let open = get(d, "open", false)?;
+    let radius: f64 = get(d, "robot_radius", 0.5)?;
+    Ok((|| {
+        if !(radius.is_finite() && radius > 0.0) {
+            return Err(multigoal_core::PlanError::InvalidParameter { name: "robot_radius", message: format!("{radius} (must be a positive number of cells)") });
+        }
+        Ok(FleetSettings { mode: FleetMode::parse(&mode)?, objective: Objective::parse(&objective)?, open, radius, tour: tour?, budget: FleetBudget::default() })
+    })())
+}

@@ -91,7 +91,7 @@ impl LocalSearchSettings {
 /// ```
 /// use multigoal_core::tour::local_search::{improve_tour, LocalSearchSettings};
 /// // Eight goals on a line, listed out of order: the best tour sweeps out and back.
-/// let xs = [0.0, 5.0, 2.0, 7.0, 1.0, 6.0, 3.0, 4.0];
+/// let xs: [f64; 8] = [0.0, 5.0, 2.0, 7.0, 1.0, 6.0, 3.0, 4.0];
 /// let d: Vec<f64> = (0..64).map(|k| (xs[k / 8] - xs[k % 8]).abs()).collect();
 /// let s = LocalSearchSettings { max_kicks: Some(100), ..LocalSearchSettings::default() };
 /// let tour = improve_tour(&d, 8, &s).unwrap();

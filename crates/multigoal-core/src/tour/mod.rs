@@ -1,6 +1,7 @@
 //! Goal ordering: which goal to visit next. A tour is a permutation of goal indices that starts
 //! at goal 0 and returns to it.
 
+pub mod allocate;
 pub mod ga;
 pub mod held_karp;
 pub mod local_search;

@@ -1,0 +1,267 @@
+//! Fleets: several robots planned together, never closer than twice their radius.
+//!
+//! Motion model: robots are disks of radius `r` moving along their polylines at speed at most 1
+//! cell per time unit (a straight cell move takes 1, a diagonal sqrt 2), or waiting; a robot
+//! that has finished stays parked at its last position. Two modes:
+//!
+//! * `visit-all` (the paper): every robot visits every goal once, in its own tour from its
+//!   start (the tour's order and distances as for one robot), and returns. Each leg first
+//!   follows the robot's segment path (the BNM path by default), waiting or backing up when
+//!   another robot is in the way; when that does not resolve it, the leg is re-planned in
+//!   space-time on the whole grid (yielding, side-stepping).
+//! * `split`: the goals are allocated among the robots (min-makespan or min-sum), each robot's
+//!   tour from its start and back (or open, ending at its last goal), planned in space-time.
+//!
+//! Then PEM that keeps every arrival time (see [`enhance`]). Every plan is meant to pass the
+//! independent checker `verify_fleet`; robots that cannot be planned stay at their starts and
+//! are reported.
+
+pub mod enhance;
+pub mod prioritized;
+pub mod reservations;
+pub mod spacetime;
+
+use std::time::Instant;
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use crate::collision::CollisionModel;
+use crate::error::{PlanError, PointProblem, Result};
+use crate::goals::{point_problem, validate_goals};
+use crate::grid::{polyline_length, Cell, Point};
+use crate::ordering::{distance_matrix, order_matrix};
+use crate::pipeline::{ms, Enhance, TourSettings};
+use crate::search::components::{components, NOT_FREE};
+use crate::segment::SegmentPlanners;
+use crate::solution::{PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
+use crate::tour::allocate::{allocate, AllocateSettings, Objective};
+use prioritized::{plan_fleet, FleetBudget, RobotTask, Schedule};
+use reservations::{Reservations, Waypoint};
+
+/// How the goals are shared.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FleetMode {
+    /// Every robot visits every goal (the paper).
+    VisitAll,
+    /// Every goal is visited by one robot.
+    Split,
+}
+
+impl FleetMode {
+    /// Parses `visit-all` or `split`.
+    ///
+    /// # Errors
+    /// [`PlanError::InvalidParameter`] for another name.
+    pub fn parse(name: &str) -> Result<Self> {
+        match name {
+            "visit-all" => Ok(Self::VisitAll),
+            "split" => Ok(Self::Split),
+            _ => Err(PlanError::InvalidParameter { name: "mode", message: format!("unknown value {name:?} (choose from visit-all, split)") }),
+        }
+    }
+}
+
+/// Settings of a fleet plan.
+#[derive(Debug, Clone, Copy)]
+pub struct FleetSettings {
+    /// Mode.
+    pub mode: FleetMode,
+    /// Allocation objective (split).
+    pub objective: Objective,
+    /// Open tours end at the last goal instead of returning to the start.
+    pub open: bool,
+    /// Robot radius in cells.
+    pub radius: f64,
+    /// Ordering, segment planner (the guide paths of visit-all), enhancement, seed.
+    pub tour: TourSettings,
+    /// Search budgets.
+    pub budget: FleetBudget,
+}
+
+/// Checks the starts: free at the clearance, in the goals' component, pairwise at least 2 r apart.
+///
+/// # Errors
+/// [`PlanError::InvalidPoint`] naming the start.
+pub fn validate_starts(model: &CollisionModel, starts: &[Cell], goals: &[Cell], radius: f64) -> Result<()> {
+    let (label, _) = components(model);
+    let grid = model.grid();
+    for (i, &s) in starts.iter().enumerate() {
+        if let Some(problem) = point_problem(model, s) {
+            return Err(PlanError::InvalidPoint { role: "start", cell: s, problem });
+        }
+        if let Some(&g) = goals.first() {
+            if label[grid.index(s)] != label[grid.index(g)] {
+                return Err(PlanError::InvalidPoint { role: "start", cell: s, problem: PointProblem::Unreachable { from: vec![0] } });
+            }
+        }
+        for (j, &o) in starts[..i].iter().enumerate() {
+            if s.centre().distance(o.centre()) < 2.0 * radius - 1e-9 {
+                return Err(PlanError::InvalidParameter { name: "starts", message: format!("robots {j} and {i} start at ({}, {}) and ({}, {}), closer than twice the robot radius {radius}", o.x, o.y, s.x, s.y) });
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Default starts: `m` distinct free cells of the goals' component, no goal among them,
+/// pairwise at least 2 r apart, drawn with the seed.
+///
+/// # Errors
+/// [`PlanError::NotEnoughFreeCells`] if they cannot be placed.
+pub fn default_starts(model: &CollisionModel, goals: &[Cell], m: usize, radius: f64, seed: u64) -> Result<Vec<Cell>> {
+    let grid = model.grid();
+    let (label, _) = components(model);
+    let home = goals.first().map_or(NOT_FREE, |&g| label[grid.index(g)]);
+    let mut cells: Vec<usize> = (0..grid.cell_count()).filter(|&i| label[i] != NOT_FREE && label[i] == home && !goals.contains(&grid.cell(i))).collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_57a7);
+    let mut out: Vec<Cell> = Vec::with_capacity(m);
+    let available = cells.len();
+    while out.len() < m && !cells.is_empty() {
+        let k = rng.random_range(0..cells.len());
+        let c = grid.cell(cells.swap_remove(k));
+        if out.iter().all(|o| o.centre().distance(c.centre()) >= 2.0 * radius - 1e-9) {
+            out.push(c);
+        }
+    }
+    if out.len() < m {
+        return Err(PlanError::NotEnoughFreeCells { requested: m, available });
+    }
+    Ok(out)
+}
+
+/// The goal routes of every robot (goal indices in visiting order).
+fn routes(model: &CollisionModel, goals: &[Cell], starts: &[Cell], settings: &FleetSettings) -> Result<Vec<Vec<usize>>> {
+    let (m, n) = (starts.len(), goals.len());
+    let nodes: Vec<Cell> = starts.iter().chain(goals).copied().collect();
+    let d = distance_matrix(model, &nodes, settings.tour.distance);
+    match settings.mode {
+        FleetMode::VisitAll => (0..m)
+            .map(|r| {
+                let idx: Vec<usize> = std::iter::once(r).chain(m..m + n).collect();
+                let sub: Vec<f64> = idx.iter().flat_map(|&a| idx.iter().map(move |&b| (a, b))).map(|(a, b)| d[a * (m + n) + b]).collect();
+                let tour = order_matrix(&sub, n + 1, &TourSettings { seed: settings.tour.seed.wrapping_add(r as u64), ..settings.tour })?;
+                Ok(tour[1..].iter().map(|&k| k - 1).collect())
+            })
+            .collect(),
+        FleetMode::Split => {
+            let alloc = AllocateSettings { objective: settings.objective, open: settings.open, seed: settings.tour.seed, ..AllocateSettings::default() };
+            Ok(allocate(&d, m, n, &alloc)?.routes)
+        }
+    }
+}
+
+fn task_of(planners: &mut SegmentPlanners<'_>, settings: &FleetSettings, start: Cell, route: &[usize], goals: &[Cell]) -> RobotTask {
+    let mut targets: Vec<Cell> = route.iter().map(|&g| goals[g]).collect();
+    if !settings.open || settings.mode == FleetMode::VisitAll {
+        targets.push(start);
+    }
+    let mut guides = Vec::with_capacity(targets.len());
+    let mut at = start;
+    for &to in &targets {
+        let guide = (settings.mode == FleetMode::VisitAll && at != to)
+            .then(|| planners.run(settings.tour.planner, &settings.tour, at, to).ok())
+            .flatten()
+            .map(|raw| raw.points.iter().map(|p| Cell::new(p.x.round() as i64, p.y.round() as i64)).collect());
+        guides.push(guide);
+        at = to;
+    }
+    RobotTask { start, targets, guides }
+}
+
+/// Plans a fleet through `goals` from `starts`.
+///
+/// # Errors
+/// Invalid goals, starts or settings.
+pub fn plan_fleet_tours(model: &CollisionModel, goals: &[Cell], starts: &[Cell], settings: &FleetSettings) -> Result<TourPlan> {
+    let t0 = Instant::now();
+    if starts.is_empty() {
+        return Err(PlanError::InvalidParameter { name: "robots", message: "a fleet needs at least one robot".to_string() });
+    }
+    validate_goals(model, goals, 1)?;
+    validate_starts(model, starts, goals, settings.radius)?;
+    let t_order = Instant::now();
+    let routes = routes(model, goals, starts, settings)?;
+    let order_ms = ms(t_order);
+    let t_paths = Instant::now();
+    let mut planners = SegmentPlanners::new(model);
+    let tasks: Vec<RobotTask> = starts.iter().zip(&routes).map(|(&s, r)| task_of(&mut planners, settings, s, r, goals)).collect();
+    let mut order: Vec<usize> = (0..starts.len()).collect();
+    order.sort_by_key(|&r| std::cmp::Reverse(tasks[r].targets.len()));
+    let schedules = plan_fleet(model, &tasks, order, settings.radius, &settings.budget);
+    let paths_ms = ms(t_paths);
+    let t_enh = Instant::now();
+    let enhanced = if settings.tour.enhance == Enhance::None { schedules.iter().map(|s| s.legs.clone()).collect() } else { enhance_all(model, &tasks, &schedules, settings.radius) };
+    let enhance_ms = ms(t_enh);
+    let robots: Vec<RobotPlan> = (0..starts.len()).map(|r| robot_plan(r, &tasks[r], &routes[r], &schedules[r], &enhanced[r])).collect();
+    let segments: Vec<&Segment> = robots.iter().flat_map(|r| &r.segments).collect();
+    let status = PlanStatus::from_segments(segments);
+    let length = robots.iter().map(|r| r.length).sum();
+    let timings = Timings { distances_ms: 0.0, order_ms, paths_ms, enhance_ms, total_ms: ms(t0) };
+    Ok(TourPlan { status, goals: goals.to_vec(), robots, length, timings })
+}
+
+/// Timing-preserving PEM over every robot, each against the final trajectories of the others.
+fn enhance_all(model: &CollisionModel, tasks: &[RobotTask], schedules: &[Schedule], radius: f64) -> Vec<Vec<Vec<Waypoint>>> {
+    let mut res = Reservations::new(model.grid(), radius);
+    let flat = |start: Cell, legs: &[Vec<Waypoint>]| {
+        let mut out = vec![Waypoint { t: 0.0, p: start.centre() }];
+        for leg in legs {
+            out.extend_from_slice(&leg[1..]);
+        }
+        out
+    };
+    for (r, s) in schedules.iter().enumerate() {
+        res.add(r, flat(tasks[r].start, &s.legs));
+    }
+    let mut out = Vec::with_capacity(schedules.len());
+    for (r, s) in schedules.iter().enumerate() {
+        let legs: Vec<Vec<Waypoint>> = s.legs.iter().map(|leg| enhance::enhance_leg(model, &res, r, leg)).collect();
+        res.replace(r, flat(tasks[r].start, &legs));
+        out.push(legs);
+    }
+    out
+}
+
+fn spatial(points: &[Waypoint]) -> Vec<Point> {
+    let mut out: Vec<Point> = Vec::with_capacity(points.len());
+    for w in points {
+        if out.last() != Some(&w.p) {
+            out.push(w.p);
+        }
+    }
+    out
+}
+
+fn robot_plan(id: usize, task: &RobotTask, route: &[usize], schedule: &Schedule, legs: &[Vec<Waypoint>]) -> RobotPlan {
+    let mut segments = Vec::with_capacity(task.targets.len());
+    let mut from = task.start;
+    for (k, &to) in task.targets.iter().enumerate() {
+        let to_goal = route.get(k).copied();
+        let mut seg = Segment { from: from.centre(), to: to.centre(), to_goal, planner: "spacetime".to_string(), status: SegmentStatus::Ok, message: String::new(), initial_path: None, path: vec![], length: 0.0, optimal_length: None };
+        if let Some(why) = &schedule.failure {
+            seg.status = SegmentStatus::Failed;
+            seg.message.clone_from(why);
+        } else {
+            if schedule.guided.get(k) == Some(&true) {
+                seg.planner = "guided".to_string();
+            }
+            seg.initial_path = Some(spatial(&schedule.legs[k]));
+            seg.path = spatial(&legs[k]);
+            seg.length = polyline_length(&seg.path);
+        }
+        segments.push(seg);
+        from = to;
+    }
+    let trajectory = if schedule.failure.is_some() {
+        vec![(0.0, task.start.centre())]
+    } else {
+        let mut t = vec![(0.0, task.start.centre())];
+        for leg in legs {
+            t.extend(leg[1..].iter().map(|w| (w.t, w.p)));
+        }
+        t
+    };
+    let length = segments.iter().map(|s| s.length).sum();
+    RobotPlan { id, start: task.start.centre(), tour: route.to_vec(), segments, length, trajectory: Some(trajectory) }
+}

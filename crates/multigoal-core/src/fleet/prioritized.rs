@@ -1,0 +1,152 @@
+//! Prioritised planning of a fleet: robots are planned one after another in space-time, each
+//! avoiding the ones planned before it (and the unplanned ones, still standing at their
+//! starts). A robot that cannot be planned is moved to the front and the fleet is planned
+//! again; after the retry budget the best attempt is kept and its failures are reported.
+
+use super::reservations::{Reservations, Waypoint};
+use super::spacetime::{plan_leg, Leg, Space};
+use crate::collision::CollisionModel;
+use crate::grid::Cell;
+
+/// What one robot must do: visit `targets` in order from `start` (the last target is where it
+/// parks), optionally along guide paths (one per leg).
+#[derive(Debug, Clone)]
+pub struct RobotTask {
+    /// Start cell.
+    pub start: Cell,
+    /// Cells to reach in order.
+    pub targets: Vec<Cell>,
+    /// Per leg, a path to follow first (waiting and backing up as needed), if any.
+    pub guides: Vec<Option<Vec<Cell>>>,
+}
+
+/// The timed legs of one robot, or why it could not be planned.
+#[derive(Debug, Clone)]
+pub struct Schedule {
+    /// Timed waypoints per leg (the first point of leg k+1 is the last of leg k).
+    pub legs: Vec<Vec<Waypoint>>,
+    /// Per leg: whether its guide path was followed (false: planned on the whole grid).
+    pub guided: Vec<bool>,
+    /// Why the robot stays at its start, if it could not be planned.
+    pub failure: Option<String>,
+}
+
+/// Budgets of the fleet planner.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FleetBudget {
+    /// Expansions of one leg search on the whole grid.
+    pub leg_expansions: usize,
+    /// Expansions of one guided leg search before the grid search takes over.
+    pub guide_expansions: usize,
+    /// Priority orders tried.
+    pub attempts: usize,
+}
+
+impl Default for FleetBudget {
+    fn default() -> Self {
+        Self { leg_expansions: 50_000, guide_expansions: 2_000, attempts: 10 }
+    }
+}
+
+fn plan_robot(model: &CollisionModel, res: &Reservations, task: &RobotTask, robot: usize, budget: &FleetBudget) -> Result<(Vec<Vec<Waypoint>>, Vec<bool>), String> {
+    let (mut at, mut t) = (task.start, 0.0);
+    let (mut legs, mut guided) = (Vec::new(), Vec::new());
+    for (k, &to) in task.targets.iter().enumerate() {
+        let park = k + 1 == task.targets.len();
+        let base = Leg { from: at, to, t0: t, park, space: Space::Grid, max_expansions: budget.leg_expansions };
+        let guide = task.guides.get(k).and_then(Option::as_deref);
+        let along = guide.and_then(|g| plan_leg(model, res, &Leg { space: Space::Guide(g), max_expansions: budget.guide_expansions, ..base }, Some(robot)));
+        guided.push(along.is_some());
+        let Some(points) = along.or_else(|| plan_leg(model, res, &base, Some(robot))) else {
+            return Err(format!("robot {robot}: no conflict-free path from ({}, {}) at t = {t:.2} to ({}, {}) within {} expansions (blocked by the robots planned before it)", at.x, at.y, to.x, to.y, budget.leg_expansions));
+        };
+        let last = points[points.len() - 1];
+        t = last.t;
+        at = to;
+        legs.push(points);
+    }
+    Ok((legs, guided))
+}
+
+fn flatten(start: Cell, legs: &[Vec<Waypoint>]) -> Vec<Waypoint> {
+    let mut out = vec![Waypoint { t: 0.0, p: start.centre() }];
+    for leg in legs {
+        out.extend_from_slice(&leg[1..]);
+    }
+    out
+}
+
+/// The unplanned robots whose start is in the way of `robot`: those near the route it finds
+/// when robots that have not been planned are ignored. Planning them first frees the way.
+fn blockers(model: &CollisionModel, res: &Reservations, waiting: &[(usize, crate::grid::Point)], task: &RobotTask, robot: usize, radius: f64, budget: &FleetBudget) -> Vec<usize> {
+    let mut open = res.clone();
+    open.set_waiting(Vec::new());
+    let Ok((legs, _)) = plan_robot(model, &open, task, robot, budget) else { return vec![] };
+    let route = flatten(task.start, &legs);
+    waiting
+        .iter()
+        .filter(|&&(other, p)| other != robot && route.windows(2).any(|w| crate::geometry::point_segment_distance(p, w[0].p, w[1].p) < 2.0 * radius))
+        .map(|&(other, _)| other)
+        .collect()
+}
+
+/// One attempt with a priority order: the schedules (indexed by robot), the failures, and
+/// for the first failure the robots whose starts were in its way.
+fn attempt(model: &CollisionModel, tasks: &[RobotTask], order: &[usize], radius: f64, budget: &FleetBudget) -> (Vec<Schedule>, Vec<usize>, Vec<usize>) {
+    let mut res = Reservations::new(model.grid(), radius);
+    res.set_waiting(tasks.iter().enumerate().map(|(i, t)| (i, t.start.centre())).collect());
+    let mut schedules: Vec<Schedule> = tasks.iter().map(|_| Schedule { legs: vec![], guided: vec![], failure: None }).collect();
+    let mut failed = Vec::new();
+    let mut in_the_way = Vec::new();
+    for (k, &robot) in order.iter().enumerate() {
+        match plan_robot(model, &res, &tasks[robot], robot, budget) {
+            Ok((legs, guided)) => {
+                res.add(robot, flatten(tasks[robot].start, &legs));
+                schedules[robot] = Schedule { legs, guided, failure: None };
+            }
+            Err(why) => {
+                if failed.is_empty() {
+                    let waiting: Vec<_> = order[k + 1..].iter().map(|&r| (r, tasks[r].start.centre())).collect();
+                    in_the_way = blockers(model, &res, &waiting, &tasks[robot], robot, radius, budget);
+                }
+                // it stays where it is, for the rest of the plan
+                res.add(robot, vec![Waypoint { t: 0.0, p: tasks[robot].start.centre() }]);
+                schedules[robot].failure = Some(why);
+                failed.push(robot);
+            }
+        }
+    }
+    (schedules, failed, in_the_way)
+}
+
+/// Plans the fleet. The first order is `order`; for the next attempt the robots whose starts
+/// were in the way of the first failing robot move to the front, then that robot (priority
+/// inheritance). Returns the schedules of the best attempt (fewest failures).
+pub fn plan_fleet(model: &CollisionModel, tasks: &[RobotTask], order: Vec<usize>, radius: f64, budget: &FleetBudget) -> Vec<Schedule> {
+    let mut order = order;
+    let mut best: Option<(Vec<Schedule>, usize)> = None;
+    let mut tried = Vec::new();
+    for _ in 0..budget.attempts.max(1) {
+        tried.push(order.clone());
+        let (schedules, failed, in_the_way) = attempt(model, tasks, &order, radius, budget);
+        let n_failed = failed.len();
+        if best.as_ref().is_none_or(|(_, f)| n_failed < *f) {
+            best = Some((schedules, n_failed));
+        }
+        if n_failed == 0 {
+            break;
+        }
+        let first = failed[0];
+        let mut next = in_the_way.clone();
+        next.push(first);
+        next.extend(order.iter().copied().filter(|r| *r != first && !in_the_way.contains(r)));
+        if tried.contains(&next) {
+            next.rotate_left(1);
+            if tried.contains(&next) {
+                break;
+            }
+        }
+        order = next;
+    }
+    best.map(|(s, _)| s).unwrap_or_default()
+}

@@ -1,0 +1,234 @@
+//! Space-time reservations of planned robots, for the planners' conflict tests.
+//!
+//! A reserved robot is a disk moving along a piecewise-linear timed polyline and parked at its
+//! last point forever after. A per-cell index lists, for every cell, the time intervals during
+//! which some reserved robot is near it, so a test looks only at robots that can be close.
+//! (The independent checker in `verify_fleet` shares none of this.)
+
+use crate::grid::{OccupancyGrid, Point};
+
+/// A timed position.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Waypoint {
+    /// Time.
+    pub t: f64,
+    /// Position.
+    pub p: Point,
+}
+
+/// Planner-side tolerance: separations down to `2 r - SEPARATION_EPS` pass (the checker
+/// allows 1e-9, so rounding can never make a planned plan fail it).
+const SEPARATION_EPS: f64 = 1e-10;
+
+#[derive(Debug, Clone, Copy)]
+struct Near {
+    from: f64,
+    until: f64,
+    robot: u32,
+}
+
+/// The reservations of all robots planned so far.
+#[derive(Debug, Clone)]
+pub struct Reservations {
+    width: usize,
+    height: usize,
+    radius: f64,
+    reach: i64,
+    trajectories: Vec<Vec<Waypoint>>,
+    near: Vec<Vec<Near>>,
+    /// Robots not planned yet sit at their starts: static obstacles until they are planned.
+    waiting: Vec<(usize, Point)>,
+}
+
+/// Minimum over `[0, len]` of |d0 + dv s| for the relative position `d0` and velocity `dv`.
+fn min_distance(d0: (f64, f64), dv: (f64, f64), len: f64) -> f64 {
+    let vv = dv.0 * dv.0 + dv.1 * dv.1;
+    let s = if vv > 0.0 { (-(d0.0 * dv.0 + d0.1 * dv.1) / vv).clamp(0.0, len) } else { 0.0 };
+    (d0.0 + dv.0 * s).hypot(d0.1 + dv.1 * s)
+}
+
+/// Points every 0.5 along segment `a`-`b`, both ends included: every point of the segment is
+/// within 0.25 of one of them.
+fn samples(a: Point, b: Point) -> impl Iterator<Item = Point> {
+    let steps = (a.distance(b) / 0.5).ceil().max(1.0) as usize;
+    (0..=steps).map(move |k| {
+        let s = k as f64 / steps as f64;
+        Point::new(a.x + s * (b.x - a.x), a.y + s * (b.y - a.y))
+    })
+}
+
+/// Position and velocity of a timed polyline at time `t` (parked before and after).
+fn state_at(traj: &[Waypoint], t: f64) -> (Point, (f64, f64)) {
+    let k = traj.partition_point(|w| w.t <= t);
+    if k == 0 {
+        return (traj[0].p, (0.0, 0.0));
+    }
+    if k == traj.len() {
+        return (traj[k - 1].p, (0.0, 0.0));
+    }
+    let (a, b) = (traj[k - 1], traj[k]);
+    let dt = b.t - a.t;
+    let v = if dt > 0.0 { ((b.p.x - a.p.x) / dt, (b.p.y - a.p.y) / dt) } else { (0.0, 0.0) };
+    (Point::new(a.p.x + v.0 * (t - a.t), a.p.y + v.1 * (t - a.t)), v)
+}
+
+impl Reservations {
+    /// Empty reservations on a grid, for robots of `radius` cells.
+    pub fn new(grid: &OccupancyGrid, radius: f64) -> Self {
+        // a reserved robot is within 0.25 of a sampled point of its piece, the tested robot
+        // likewise, and rounding to cells moves each by up to 0.71
+        let reach = (2.0 * radius + 2.0).ceil() as i64;
+        Self { width: grid.width(), height: grid.height(), radius, reach, trajectories: Vec::new(), near: vec![Vec::new(); grid.cell_count()], waiting: Vec::new() }
+    }
+
+    /// Marks robots that are not planned yet as standing at their starts.
+    pub fn set_waiting(&mut self, waiting: Vec<(usize, Point)>) {
+        self.waiting = waiting;
+    }
+
+    /// Adds a planned robot (and removes it from the waiting ones).
+    pub fn add(&mut self, robot: usize, trajectory: Vec<Waypoint>) {
+        self.waiting.retain(|w| w.0 != robot);
+        if self.trajectories.len() <= robot {
+            self.trajectories.resize(robot + 1, Vec::new());
+        }
+        let last = trajectory.len().saturating_sub(1);
+        for (k, w) in trajectory.iter().enumerate() {
+            let until = if k == last { f64::INFINITY } else { trajectory[k + 1].t };
+            let to = if k == last { w.p } else { trajectory[k + 1].p };
+            for p in samples(w.p, to) {
+                self.mark(robot as u32, p, w.t, until);
+            }
+        }
+        self.trajectories[robot] = trajectory;
+    }
+
+    fn mark(&mut self, robot: u32, p: Point, from: f64, until: f64) {
+        let (cx, cy) = (p.x.round() as i64, p.y.round() as i64);
+        for y in (cy - self.reach).max(0)..=(cy + self.reach).min(self.height as i64 - 1) {
+            for x in (cx - self.reach).max(0)..=(cx + self.reach).min(self.width as i64 - 1) {
+                let list = &mut self.near[y as usize * self.width + x as usize];
+                match list.last_mut() {
+                    Some(n) if n.robot == robot && n.until >= from - 1e-9 => n.until = n.until.max(until),
+                    _ => list.push(Near { from, until, robot }),
+                }
+            }
+        }
+    }
+
+    /// Whether a disk moving uniformly from `a` at `t0` to `b` at `t1` keeps `2 r` from every
+    /// reserved robot (and from the robots still waiting at their starts).
+    pub fn is_free(&self, a: Point, b: Point, t0: f64, t1: f64) -> bool {
+        self.is_free_ignoring(a, b, t0, t1, None)
+    }
+
+    /// As [`Reservations::is_free`], leaving robot `ignore` out (when re-planning it).
+    pub fn is_free_ignoring(&self, a: Point, b: Point, t0: f64, t1: f64, ignore: Option<usize>) -> bool {
+        let min_sep = 2.0 * self.radius - SEPARATION_EPS;
+        for &(robot, p) in &self.waiting {
+            if Some(robot) == ignore {
+                continue;
+            }
+            let d = crate::geometry::point_segment_distance(p, a, b);
+            if d < min_sep {
+                return false;
+            }
+        }
+        let mut seen: [u32; 16] = [u32::MAX; 16];
+        let mut n_seen = 0;
+        let mut last_cell = (i64::MIN, i64::MIN);
+        for p in samples(a, b) {
+            if (p.x.round() as i64, p.y.round() as i64) == last_cell {
+                continue;
+            }
+            last_cell = (p.x.round() as i64, p.y.round() as i64);
+            let (cx, cy) = (p.x.round() as i64, p.y.round() as i64);
+            if cx < 0 || cy < 0 || cx >= self.width as i64 || cy >= self.height as i64 {
+                continue;
+            }
+            for n in &self.near[cy as usize * self.width + cx as usize] {
+                if n.until < t0 || n.from > t1 || Some(n.robot as usize) == ignore || seen[..n_seen.min(16)].contains(&n.robot) {
+                    continue;
+                }
+                if !self.separated(n.robot as usize, a, b, t0, t1, min_sep) {
+                    return false;
+                }
+                if n_seen < 16 {
+                    seen[n_seen] = n.robot;
+                    n_seen += 1;
+                }
+            }
+        }
+        true
+    }
+
+    /// Exact test against one reserved robot over `[t0, t1]`.
+    fn separated(&self, robot: usize, a: Point, b: Point, t0: f64, t1: f64, min_sep: f64) -> bool {
+        let traj = &self.trajectories[robot];
+        let dt = t1 - t0;
+        let v = if dt > 0.0 { ((b.x - a.x) / dt, (b.y - a.y) / dt) } else { (0.0, 0.0) };
+        let mut t = t0;
+        let mut k = traj.partition_point(|w| w.t <= t0);
+        loop {
+            let next = if k < traj.len() { traj[k].t.min(t1) } else { t1 };
+            let (q, qv) = state_at(traj, t);
+            let me = Point::new(a.x + v.0 * (t - t0), a.y + v.1 * (t - t0));
+            let d0 = (me.x - q.x, me.y - q.y);
+            if min_distance(d0, (v.0 - qv.0, v.1 - qv.1), (next - t).max(0.0)) < min_sep {
+                return false;
+            }
+            if next >= t1 {
+                return true;
+            }
+            t = next;
+            k += 1;
+        }
+    }
+
+    /// Whether a robot could stay at `p` forever from time `t` on.
+    pub fn can_park(&self, p: Point, t: f64) -> bool {
+        self.can_park_ignoring(p, t, None)
+    }
+
+    /// As [`Reservations::can_park`], leaving robot `ignore` out.
+    pub fn can_park_ignoring(&self, p: Point, t: f64, ignore: Option<usize>) -> bool {
+        self.is_free_ignoring(p, p, t, f64::MAX / 4.0, ignore)
+    }
+
+    /// Replaces a planned robot's trajectory (its old index entries stay: they only cost
+    /// extra exact tests, never a missed one).
+    pub fn replace(&mut self, robot: usize, trajectory: Vec<Waypoint>) {
+        self.add(robot, trajectory);
+    }
+
+    /// The reserved trajectory of a robot.
+    pub fn trajectory(&self, robot: usize) -> &[Waypoint] {
+        self.trajectories.get(robot).map_or(&[], Vec::as_slice)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn wp(t: f64, x: f64, y: f64) -> Waypoint {
+        Waypoint { t, p: Point::new(x, y) }
+    }
+
+    #[test]
+    fn head_on_and_following() {
+        let grid = OccupancyGrid::from_rows(&["..........", ".........."]).unwrap();
+        let mut r = Reservations::new(&grid, 0.5);
+        r.add(0, vec![wp(0.0, 0.0, 0.0), wp(6.0, 6.0, 0.0)]);
+        // head-on along the same row
+        assert!(!r.is_free(Point::new(6.0, 0.0), Point::new(0.0, 0.0), 0.0, 6.0));
+        // one row below: distance exactly 1 = 2r is fine
+        assert!(r.is_free(Point::new(6.0, 1.0), Point::new(0.0, 1.0), 0.0, 6.0));
+        // following one cell behind at the same speed
+        assert!(r.is_free(Point::new(0.0, 0.0), Point::new(5.0, 0.0), 1.0, 6.0));
+        // parked at (6, 0) forever after t = 6
+        assert!(!r.can_park(Point::new(6.0, 0.0), 10.0));
+        assert!(!r.is_free(Point::new(7.0, 0.0), Point::new(5.0, 0.0), 20.0, 22.0));
+        assert!(r.can_park(Point::new(8.0, 0.0), 10.0));
+    }
+}
