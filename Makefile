@@ -18,7 +18,7 @@ install: $(PY)
 	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release -q --extras test
 
 demo: install
-	$(VENV)/bin/multigoal demo --out $(OUT)
+	$(VENV)/bin/multigoal demo --out $(OUT) --animate
 
 rust-test:
 	cargo test -q -p multigoal-core

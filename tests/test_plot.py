@@ -217,3 +217,21 @@ def test_save_figure_writes_png(tmp_path, arena, bnm_plan):
     out = plot.save_figure(plot.plot_plan(arena, bnm_plan), target, dpi=50)
     assert out == target and target.stat().st_size > 1000
     assert target.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_fleet_animation_frames_follow_the_trajectories(tmp_path):
+    from PIL import Image
+
+    from multigoal.plot import animate_fleet, positions_at
+
+    grid = multigoal.OccupancyGrid(np.zeros((6, 8), bool))
+    plan = multigoal.plan(grid, [[6, 1], [6, 4]], starts=[[0, 1], [0, 4]], mode="split")
+    assert multigoal.check(grid, plan).valid
+    r0 = plan.robots[0].trajectory
+    mid = 0.5 * (r0[0, 0] + r0[1, 0])
+    expect = r0[0, 1:] + (r0[1, 1:] - r0[0, 1:]) * (mid - r0[0, 0]) / (r0[1, 0] - r0[0, 0])
+    assert np.allclose(positions_at(plan, mid)[0], expect)
+    assert np.allclose(positions_at(plan, 1e9)[0], r0[-1, 1:])  # parked after the end
+    out = animate_fleet(grid, plan, tmp_path / "a" / "fleet.gif", max_frames=6)
+    with Image.open(out) as gif:
+        assert gif.n_frames == 6

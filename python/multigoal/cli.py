@@ -195,7 +195,7 @@ def cmd_demo(args: argparse.Namespace) -> int:
     from .demo import format_table, run_demo
 
     out = Path(args.out)
-    rows = run_demo(out, seed=args.seed, pictures=not args.no_pictures)
+    rows = run_demo(out, seed=args.seed, pictures=not args.no_pictures, animate=args.animate)
     print("\n".join(format_table(rows)))
     print(f"wrote {len(rows)} plans{'' if args.no_pictures else ' and pictures'} under {out}/")
     return EXIT_OK if all(r.valid for r in rows) else EXIT_PARTIAL
@@ -296,6 +296,7 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
     p.add_argument("--seed", type=int, default=0)
     p.add_argument("--no-pictures", action="store_true", help="skip the pictures (no matplotlib needed)")
+    p.add_argument("--animate", action="store_true", help="also write fleet.gif animations of the fleet scenarios")
     p.set_defaults(func=cmd_demo)
     return parser
 

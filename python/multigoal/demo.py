@@ -58,8 +58,9 @@ def demo_scenarios(seed: int = 0) -> list[tuple[str, str, np.ndarray | None, int
     return out
 
 
-def run_demo(out: Path, *, seed: int = 0, pictures: bool = True) -> list[DemoRow]:
-    """Plan, check and write every demo scenario under ``out/<scenario>/``."""
+def run_demo(out: Path, *, seed: int = 0, pictures: bool = True, animate: bool = False) -> list[DemoRow]:
+    """Plan, check and write every demo scenario under ``out/<scenario>/`` (with ``animate``,
+    also ``fleet.gif`` for the fleet scenarios)."""
     rows = []
     for name, map_name, goals, robots in demo_scenarios(seed):
         grid = data.load(map_name)
@@ -73,6 +74,10 @@ def run_demo(out: Path, *, seed: int = 0, pictures: bool = True) -> list[DemoRow
             from .plot import plot_plan, save_figure
 
             picture = save_figure(plot_plan(grid, result, title=f"{name} ({map_name})"), folder / "plan.png")
+        if animate and robots > 1:
+            from .plot import animate_fleet
+
+            animate_fleet(grid, result, folder / "fleet.gif", max_frames=80)
         rows.append(DemoRow(name, len(targets), robots, initial_length(result), result.length,
                             result.timings_ms["total"], result.count("fallback"), report.valid, plan_file, picture))
     return rows

@@ -31,7 +31,7 @@ if TYPE_CHECKING:
     from .grid import OccupancyGrid
     from .plan import Plan, RobotPlan
 
-__all__ = ["draw_grid", "plot_plan", "plot_potential", "potential_field", "save_figure"]
+__all__ = ["animate_fleet", "draw_grid", "plot_plan", "plot_potential", "positions_at", "potential_field", "save_figure"]
 
 #: Potentials of :func:`potential_field` (the same names as :data:`multigoal.POTENTIALS`).
 _POTENTIALS = ("paper", "euclidean", "literal")
@@ -330,4 +330,59 @@ def save_figure(fig: Figure, path: str | PathLike[str], dpi: int = 120) -> Path:
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(target, dpi=dpi)
+    return target
+
+
+# --------------------------------------------------------------------------------- animation
+
+
+def positions_at(plan: Plan, t: float) -> np.ndarray:
+    """``(robots, 2)`` positions of every robot at time ``t`` along its trajectory (parked
+    before its first and after its last point; a robot without a trajectory stays at its start)."""
+    out = []
+    for r in plan.robots:
+        traj = r.trajectory
+        if traj is None or len(traj) == 0:
+            out.append(np.asarray(r.start, dtype=np.float64))
+            continue
+        out.append([np.interp(t, traj[:, 0], traj[:, 1]), np.interp(t, traj[:, 0], traj[:, 2])])
+    return np.asarray(out, dtype=np.float64).reshape(-1, 2)
+
+
+def animate_fleet(grid: OccupancyGrid, plan: Plan, path: str | PathLike[str], *, fps: int = 12,
+                  max_frames: int = 150, dpi: int = 80) -> Path:
+    """Write an animated GIF of a fleet plan: the map and the robots' final paths, and every
+    robot as a disk of its radius moving along its trajectory, from t = 0 to the makespan in at
+    most ``max_frames`` frames. The static picture is drawn once and the disks over it, so it is
+    quick. Returns the path written."""
+    mpl = _matplotlib()
+    import matplotlib.patches
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    fig = plot_plan(grid, plan, show_initial=False, show_order=False, show_tour=False,
+                    title=f"{len(plan.robots)} robots, makespan {plan.makespan:.1f}")
+    fig.set_dpi(dpi)
+    canvas = FigureCanvasAgg(fig)
+    ax = fig.axes[0]
+    radius = float(plan.settings.get("robot_radius", 0.5)) or 0.5
+    colours = mpl.colormaps["tab10"]
+    disks = [ax.add_patch(matplotlib.patches.Circle((0, 0), radius, color=colours(k % 10), zorder=5, animated=True))
+             for k in range(len(plan.robots))]
+    clock = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=9, animated=True)
+    canvas.draw()
+    background = canvas.copy_from_bbox(fig.bbox)
+    frames = []
+    for t in np.linspace(0.0, plan.makespan, max(2, min(max_frames, int(np.ceil(plan.makespan * 2)) + 1))):
+        canvas.restore_region(background)
+        for disk, p in zip(disks, positions_at(plan, float(t))):
+            disk.center = (float(p[0]), float(p[1]))
+            ax.draw_artist(disk)
+        clock.set_text(f"t = {t:.1f}")
+        ax.draw_artist(clock)
+        canvas.blit(fig.bbox)
+        frames.append(Image.frombuffer("RGBA", canvas.get_width_height(), bytes(canvas.buffer_rgba())).convert("RGB"))
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    frames[0].save(target, save_all=True, append_images=frames[1:], duration=int(1000 / fps), loop=0)
     return target
