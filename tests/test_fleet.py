@@ -157,3 +157,17 @@ def test_fleet_cli_and_plan_file(tmp_path, capsys):
     capsys.readouterr()
     assert main(["check", arena, str(tmp_path / "bad.json"), "--fleet"]) == 1
     assert "conflict" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("argv,text", [
+    (["--robots", "0"], "a fleet needs at least one robot"),
+    (["--robots", "3000"], "cannot place 3000 distinct robot starts"),
+    (["--robots", "2", "--robot-radius", "-1"], "robot_radius must be a non-negative number"),
+    (["--robots", "2", "--starts", "missing-starts.csv"], "starts file not found: missing-starts.csv"),
+])
+def test_fleet_user_errors(capsys, argv, text):
+    import multigoal.data
+
+    code = main(["plan", str(multigoal.data.path("arena.map")), "--random-goals", "4", *argv])
+    err = capsys.readouterr().err
+    assert code == 2 and text in err and "Traceback" not in err

@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 from . import _core
-from .exceptions import InvalidParameterError
+from .exceptions import InvalidParameterError, MapFileNotFoundError
 from .grid import OccupancyGrid
 from .plan import MapInfo, Plan, RobotPlan, Segment
 
@@ -171,7 +171,10 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = 
     if starts is None and settings["robots"] == 1 and not fleet:
         raw = _core.plan_tour(g.model(clearance), pts, settings)
         return _plan_from_core(g, pts, settings, raw)
-    first = _as_goals(starts) if starts is not None else np.zeros((0, 2), dtype=np.int64)
+    try:
+        first = _as_goals(starts) if starts is not None else np.zeros((0, 2), dtype=np.int64)
+    except MapFileNotFoundError as exc:
+        raise MapFileNotFoundError(exc.path, "starts file") from None
     first = np.ascontiguousarray(first, dtype=np.int64).reshape(-1, 2)
     if starts is not None and robots not in (1, len(first)):
         raise InvalidParameterError(f"robots={robots} but {len(first)} starts were given", name="robots", value=robots)

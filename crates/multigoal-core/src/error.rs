@@ -119,9 +119,11 @@ pub enum PlanError {
         problem: PointProblem,
     },
     /// More random goals were asked for than there are free cells to hold them.
-    #[error("cannot place {requested} distinct goals: the largest connected free region has {available} cells")]
+    #[error("cannot place {requested} distinct {what}: the free region has {available} cells for them")]
     NotEnoughFreeCells {
-        /// Goals asked for.
+        /// What was to be placed (`goals`, `robot starts`).
+        what: &'static str,
+        /// How many were asked for.
         requested: usize,
         /// Free cells in the largest connected region.
         available: usize,

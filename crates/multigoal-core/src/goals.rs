@@ -91,7 +91,7 @@ pub fn random_goals(model: &CollisionModel, count: usize, seed: u64) -> Result<V
     let largest = (0..sizes.len()).max_by(|&a, &b| sizes[a].cmp(&sizes[b]).then(b.cmp(&a)));
     let available = largest.map_or(0, |l| sizes[l]);
     if count > available {
-        return Err(PlanError::NotEnoughFreeCells { requested: count, available });
+        return Err(PlanError::NotEnoughFreeCells { what: "goals", requested: count, available });
     }
     let Some(largest) = largest else { return Ok(vec![]) };
     let mut cells: Vec<usize> = (0..label.len()).filter(|&i| label[i] != NOT_FREE && label[i] as usize == largest).collect();
@@ -136,6 +136,6 @@ mod tests {
         assert_ne!(a, random_goals(&m, 10, 8).unwrap());
         assert!(validate_goals(&m, &a, 2).is_ok());
         assert!(a.iter().all(|c| c.x > 2));
-        assert_eq!(random_goals(&m, 19, 0).unwrap_err(), PlanError::NotEnoughFreeCells { requested: 19, available: 18 });
+        assert_eq!(random_goals(&m, 19, 0).unwrap_err(), PlanError::NotEnoughFreeCells { what: "goals", requested: 19, available: 18 });
     }
 }

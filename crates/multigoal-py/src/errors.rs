@@ -66,8 +66,8 @@ fn fill(err: &PlanError, kw: &Bound<'_, PyDict>) -> PyResult<&'static str> {
             kw.set_item("name", name)?;
             "InvalidParameterError"
         }
-        PlanError::NotEnoughFreeCells { requested, .. } => {
-            kw.set_item("name", "random_goals")?;
+        PlanError::NotEnoughFreeCells { what, requested, .. } => {
+            kw.set_item("name", if *what == "goals" { "random_goals" } else { "robots" })?;
             kw.set_item("value", requested)?;
             "InvalidParameterError"
         }

@@ -125,7 +125,7 @@ pub fn default_starts(model: &CollisionModel, goals: &[Cell], m: usize, radius: 
         }
     }
     if out.len() < m {
-        return Err(PlanError::NotEnoughFreeCells { requested: m, available });
+        return Err(PlanError::NotEnoughFreeCells { what: "robot starts", requested: m, available });
     }
     Ok(out)
 }
