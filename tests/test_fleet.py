@@ -74,19 +74,24 @@ def test_corridor_crossing_resolved_by_waiting():
     assert any(waits)
 
 
-@pytest.mark.parametrize("rows", [CORRIDOR, ["@@@@@@@@@", ".........", "@@@@@@@@@"]])
-def test_corridor_swap_is_reported_exactly(rows):
-    """Robots that must swap ends of a one-cell corridor (each one's goal is the other's start):
-    prioritised planning cannot interleave them; the plan names the robot and the reason and
-    stays conflict-free."""
-    grid = _grid(rows)
+def test_corridor_swap_uses_the_pocket():
+    """Each robot's goal is the other's start at the far end of a one-cell corridor: prioritised
+    planning cannot interleave them; the joint fallback does, through the passing place."""
+    grid = _grid(CORRIDOR)
     plan = multigoal.plan(grid, [[8, 1], [0, 1]], starts=[[0, 1], [8, 1]], mode="visit-all")
     _assert_sound(grid, plan)
-    if plan.status != "ok":
-        for r in plan.robots:
-            for s in r.segments:
-                if s.status == "failed":
-                    assert f"robot {r.id}: no conflict-free path" in s.message
+    assert plan.status == "ok"
+    for r in plan.robots:  # both had to step into the pocket at (4, 2), in turn
+        assert np.any(np.all(r.trajectory[:, 1:] == [4, 2], axis=1))
+
+
+def test_impossible_corridor_swap_is_reported_exactly():
+    grid = _grid(["@@@@@@@@@", ".........", "@@@@@@@@@"])
+    plan = multigoal.plan(grid, [[8, 1], [0, 1]], starts=[[0, 1], [8, 1]], mode="visit-all")
+    _assert_sound(grid, plan)
+    assert plan.status == "failed"
+    for r in plan.robots:
+        assert all(s.status == "failed" and f"robot {r.id}: no conflict-free path" in s.message for s in r.segments)
 
 
 def test_robot_parked_on_a_goal_moves_away():

@@ -17,6 +17,7 @@
 //! are reported.
 
 pub mod enhance;
+pub mod joint;
 pub mod prioritized;
 pub mod reservations;
 pub mod spacetime;

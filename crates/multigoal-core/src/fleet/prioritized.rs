@@ -40,11 +40,15 @@ pub struct FleetBudget {
     pub guide_expansions: usize,
     /// Priority orders tried.
     pub attempts: usize,
+    /// Joint searches of the fallback, in all.
+    pub joint_searches: usize,
+    /// Expansions of one joint search.
+    pub joint_expansions: usize,
 }
 
 impl Default for FleetBudget {
     fn default() -> Self {
-        Self { leg_expansions: 50_000, guide_expansions: 2_000, attempts: 10 }
+        Self { leg_expansions: 30_000, guide_expansions: 2_000, attempts: 6, joint_searches: 4, joint_expansions: 20_000 }
     }
 }
 
@@ -148,5 +152,51 @@ pub fn plan_fleet(model: &CollisionModel, tasks: &[RobotTask], order: Vec<usize>
         }
         order = next;
     }
-    best.map(|(s, _)| s).unwrap_or_default()
+    let mut schedules = best.map(|(s, _)| s).unwrap_or_default();
+    repair_pairs(model, tasks, &mut schedules, radius, budget);
+    schedules
+}
+
+/// The robots' reservations, leaving out `skip` (failed robots stay at their starts).
+fn reservations_without(model: &CollisionModel, tasks: &[RobotTask], schedules: &[Schedule], radius: f64, skip: &[usize]) -> Reservations {
+    let mut res = Reservations::new(model.grid(), radius);
+    for (r, s) in schedules.iter().enumerate() {
+        if skip.contains(&r) {
+            continue;
+        }
+        let traj = if s.failure.is_some() { vec![Waypoint { t: 0.0, p: tasks[r].start.centre() }] } else { flatten(tasks[r].start, &s.legs) };
+        res.add(r, traj);
+    }
+    res
+}
+
+/// Joint planning for robots that prioritised planning left at their starts: each failed
+/// robot is planned together with another failed robot, or else with one of the three
+/// planned robots that start nearest to it (that one is re-planned), against all others.
+fn repair_pairs(model: &CollisionModel, tasks: &[RobotTask], schedules: &mut [Schedule], radius: f64, budget: &FleetBudget) {
+    let failed = |s: &[Schedule]| (0..s.len()).filter(|&r| s[r].failure.is_some()).collect::<Vec<_>>();
+    let mut searches_left = budget.joint_searches;
+    for f in failed(schedules) {
+        if schedules[f].failure.is_none() {
+            continue;
+        }
+        let mut partners: Vec<usize> = failed(schedules).into_iter().filter(|&r| r != f).collect();
+        let mut planned: Vec<usize> = (0..schedules.len()).filter(|&r| schedules[r].failure.is_none()).collect();
+        planned.sort_by(|&a, &b| tasks[a].start.centre().distance(tasks[f].start.centre()).total_cmp(&tasks[b].start.centre().distance(tasks[f].start.centre())));
+        partners.extend(planned.into_iter().take(3));
+        for p in partners {
+            if searches_left == 0 {
+                return;
+            }
+            searches_left -= 1;
+            let res = reservations_without(model, tasks, schedules, radius, &[f, p]);
+            if let Some((legs_f, legs_p)) = super::joint::plan_pair(model, &res, tasks, f, p, radius, budget.joint_expansions) {
+                let n_f = legs_f.len();
+                let n_p = legs_p.len();
+                schedules[f] = Schedule { legs: legs_f, guided: vec![false; n_f], failure: None };
+                schedules[p] = Schedule { legs: legs_p, guided: vec![false; n_p], failure: None };
+                break;
+            }
+        }
+    }
 }

@@ -41,6 +41,10 @@ use crate::tour::local_search::{improve_tour, LocalSearchSettings};
 /// Routes of up to this many goals are ordered exactly (2^9 x 9 states).
 pub const EXACT_GOALS: usize = 7;
 
+/// Routes of up to this many goals are improved by trying every 2-opt and Or-opt move;
+/// longer ones only by moves towards the nearest goals.
+const FULL_GOALS: usize = 40;
+
 /// Candidate list size: moves of a goal are tried towards the routes of this many nearest
 /// goals, and swaps with these goals.
 const NEAR_GOALS: usize = 24;
@@ -115,8 +119,9 @@ pub struct AllocateSettings {
     /// Ruin-and-recreate rounds after the first local optimum (0: construction and local
     /// search only).
     pub rounds: usize,
-    /// Settings of [`improve_tour`] for routes of more than [`EXACT_GOALS`] goals (its seed is
-    /// offset by `seed`; its time limit is capped by what is left of `time_limit_ms`).
+    /// Settings of [`improve_tour`] for routes of more than [`EXACT_GOALS`] goals, run after
+    /// the construction and at the end (its seed is offset by `seed` and the robot; its own
+    /// time limit applies on top of `time_limit_ms`).
     pub local_search: LocalSearchSettings,
 }
 
@@ -234,8 +239,9 @@ pub fn allocate(d: &[f64], m: usize, n: usize, settings: &AllocateSettings) -> R
             }
         }
         st = best;
+        // The routes as the rounds left them were only ordered by 2-opt and Or-opt.
         for _ in 0..3 {
-            if inst.timed_out() || !inst.deep_polish_all(&mut st)? {
+            if !inst.deep_polish_all(&mut st)? || inst.timed_out() {
                 break;
             }
             inst.local_search(&mut st, (0..n).collect());
@@ -287,6 +293,15 @@ struct State {
     lengths: Vec<f64>,
     /// Route of every goal.
     owner: Vec<usize>,
+}
+
+/// A move found by [`Instance::improve_sequence_near`] for the goal at position `p`.
+#[derive(Debug, Clone, Copy)]
+enum NearMove {
+    /// New edges (a, c) and (b, d): b and d follow a and c (`forward`) or precede them.
+    TwoOpt { forward: bool, q: usize },
+    /// The segment `lo..=hi` (one end a) goes next to c at `q`, after it or before it.
+    OrOpt { lo: usize, hi: usize, q: usize, after: bool, a_at_lo: bool },
 }
 
 /// The three longest routes (length, robot), longest first; missing ones are (0, END).
@@ -526,7 +541,11 @@ impl<'a> Instance<'a> {
                 seq.push(r);
                 seq.extend(goals.iter().map(|&g| self.m + g));
                 seq.push(self.tail(r));
-                self.improve_sequence(&mut seq);
+                if goals.len() <= FULL_GOALS {
+                    self.improve_sequence(&mut seq);
+                } else {
+                    self.improve_sequence_near(&mut seq);
+                }
                 st.routes[r] = seq[1..seq.len() - 1].iter().map(|&v| v - self.m).collect();
             }
         }
@@ -642,6 +661,126 @@ impl<'a> Instance<'a> {
         }
     }
 
+    /// 2-opt and Or-opt as in [`Self::improve_sequence`], but only moves that put a goal next
+    /// to one of its nearest goals (of the same route): O(k K) per pass instead of O(k^2).
+    fn improve_sequence_near(&self, seq: &mut Vec<usize>) {
+        let k = seq.len() - 2;
+        let m = self.m;
+        let dd = |a: usize, b: usize| self.dist(a, b);
+        let mut pos = vec![usize::MAX; self.n];
+        for (i, &v) in seq.iter().enumerate().take(k + 1).skip(1) {
+            pos[v - m] = i;
+        }
+        let mut segment: Vec<usize> = Vec::with_capacity(MAX_OR_SEGMENT);
+        loop {
+            let mut improved = false;
+            for p in 1..=k {
+                let a = seq[p];
+                let near = &self.near_goals[(a - m) * self.kg..(a - m + 1) * self.kg];
+                let mut best_gain = self.eps;
+                let mut best: Option<NearMove> = None;
+                for forward in [true, false] {
+                    let pb = if forward { p + 1 } else { p - 1 };
+                    let d_ab = dd(a, seq[pb]);
+                    for &cg in near {
+                        let q = pos[cg];
+                        if q == usize::MAX {
+                            continue;
+                        }
+                        let g1 = d_ab - dd(a, seq[q]);
+                        if g1 <= self.eps {
+                            break;
+                        }
+                        let qd = if forward { q + 1 } else { q - 1 };
+                        if q == pb || qd == p {
+                            continue;
+                        }
+                        let gain = g1 + dd(seq[q], seq[qd]) - dd(seq[pb], seq[qd]);
+                        if gain > best_gain {
+                            best_gain = gain;
+                            best = Some(NearMove::TwoOpt { forward, q });
+                        }
+                    }
+                }
+                for len in 1..=MAX_OR_SEGMENT.min(k - 1) {
+                    for forward in [true, false] {
+                        if len == 1 && !forward {
+                            continue;
+                        }
+                        let (lo, hi) = if forward { (p, p + len - 1) } else { (p + 1 - len.min(p), p) };
+                        if hi > k || hi + 1 - lo != len {
+                            continue;
+                        }
+                        let (prev, next) = (seq[lo - 1], seq[hi + 1]);
+                        let other = if seq[lo] == a { seq[hi] } else { seq[lo] };
+                        let removed = dd(prev, seq[lo]) + dd(seq[hi], next) - dd(prev, next);
+                        if removed <= best_gain {
+                            continue;
+                        }
+                        for &cg in near {
+                            let q = pos[cg];
+                            if q == usize::MAX {
+                                continue;
+                            }
+                            let d_ca = dd(seq[q], a);
+                            if d_ca >= removed {
+                                break;
+                            }
+                            if (lo..=hi).contains(&q) {
+                                continue;
+                            }
+                            for qy in [q - 1, q + 1] {
+                                if (lo..=hi).contains(&qy) {
+                                    continue;
+                                }
+                                let gain = removed - d_ca - dd(other, seq[qy]) + dd(seq[q], seq[qy]);
+                                if gain > best_gain {
+                                    best_gain = gain;
+                                    best = Some(NearMove::OrOpt { lo, hi, q, after: qy == q + 1, a_at_lo: seq[lo] == a });
+                                }
+                            }
+                        }
+                    }
+                }
+                let (from, to) = match best {
+                    None => continue,
+                    Some(NearMove::TwoOpt { forward, q }) => {
+                        let (i, j) = match (forward, q > p) {
+                            (true, true) => (p + 1, q),
+                            (true, false) => (q + 1, p),
+                            (false, false) => (q, p - 1),
+                            (false, true) => (p, q - 1),
+                        };
+                        seq[i..=j].reverse();
+                        (i, j)
+                    }
+                    Some(NearMove::OrOpt { lo, hi, q, after, a_at_lo }) => {
+                        segment.clear();
+                        segment.extend(seq.drain(lo..=hi));
+                        // Next to c the segment shows its end a: first when inserted after c,
+                        // last when inserted before it.
+                        if after != a_at_lo {
+                            segment.reverse();
+                        }
+                        let mut at = if after { q + 1 } else { q };
+                        if at > hi {
+                            at -= hi + 1 - lo;
+                        }
+                        seq.splice(at..at, segment.iter().copied());
+                        (lo.min(at), (hi.max(at + hi - lo)).min(k))
+                    }
+                };
+                for i in from..=to {
+                    pos[seq[i] - m] = i;
+                }
+                improved = true;
+            }
+            if !improved {
+                break;
+            }
+        }
+    }
+
     /// Orders every route of more than [`EXACT_GOALS`] goals by [`improve_tour`], keeping the
     /// shorter order; returns whether any route got shorter.
     fn deep_polish_all(&self, st: &mut State) -> Result<bool> {
@@ -650,11 +789,7 @@ impl<'a> Instance<'a> {
             if st.routes[r].len() <= EXACT_GOALS {
                 continue;
             }
-            let left_ms = self.settings.time_limit_ms - self.start.elapsed().as_secs_f64() * 1000.0;
-            if left_ms <= 0.0 {
-                break;
-            }
-            if let Some(order) = self.deep(r, &st.routes[r], left_ms)? {
+            if let Some(order) = self.deep(r, &st.routes[r])? {
                 let len = self.length(r, &order);
                 if len < st.lengths[r] - self.eps {
                     st.routes[r] = order;
@@ -669,7 +804,7 @@ impl<'a> Instance<'a> {
     /// Route `r` through `goals` ordered by [`improve_tour`] on its sub-matrix (goals sorted by
     /// index, so the answer depends on the set alone); `None` if the dummy of an open route
     /// did not end up next to the start.
-    fn deep(&self, r: usize, goals: &[usize], left_ms: f64) -> Result<Option<Vec<usize>>> {
+    fn deep(&self, r: usize, goals: &[usize]) -> Result<Option<Vec<usize>>> {
         let mut sorted = goals.to_vec();
         sorted.sort_unstable();
         let k = sorted.len();
@@ -696,7 +831,6 @@ impl<'a> Instance<'a> {
         }
         let ls = LocalSearchSettings {
             seed: self.settings.local_search.seed.wrapping_add(self.settings.seed).wrapping_add(r as u64),
-            time_limit_ms: self.settings.local_search.time_limit_ms.min(left_ms.max(1.0)),
             ..self.settings.local_search
         };
         let tour = improve_tour(&sub, size, &ls)?;
@@ -808,7 +942,8 @@ impl<'a> Instance<'a> {
                 continue;
             };
             let near = &self.near_goals[g * self.kg..(g + 1) * self.kg];
-            for &y in st.routes[a].iter().chain(&st.routes[b]).chain(near).chain(std::iter::once(&g)) {
+            let (ra, rb) = (self.short(st, a), self.short(st, b));
+            for &y in ra.iter().chain(rb).chain(near).chain(std::iter::once(&g)) {
                 if !queued[y] {
                     queued[y] = true;
                     queue.push_back(y);
@@ -868,7 +1003,23 @@ impl<'a> Instance<'a> {
         for &r in &touched {
             self.polish(st, r);
         }
-        touched.iter().flat_map(|&r| st.routes[r].iter().copied()).collect()
+        let near = removed.iter().flat_map(|&g| &self.near_goals[g * self.kg..(g + 1) * self.kg]);
+        let mut start: Vec<usize> = touched.iter().flat_map(|&r| self.short(st, r)).chain(near).copied().collect();
+        start.extend_from_slice(&removed);
+        start.sort_unstable();
+        start.dedup();
+        start
+    }
+
+    /// The goals of route `r` if it is short (up to [`FULL_GOALS`]), else none: after a
+    /// change of a long route the local search only restarts near the goals that moved.
+    fn short<'s>(&self, st: &'s State, r: usize) -> &'s [usize] {
+        let goals = &st.routes[r];
+        if goals.len() <= FULL_GOALS {
+            goals
+        } else {
+            &[]
+        }
     }
 
     fn finish(&self, st: State) -> Allocation {
@@ -1124,7 +1275,7 @@ mod tests {
         let d: Vec<f64> = (0..size * size).map(|k| (xs[k / size] - xs[k % size]).abs()).collect();
         let inst = Instance::new(&d, 1, 20, &settings(Objective::Sum, true, 0), 20.0, Instant::now());
         let goals: Vec<usize> = (0..20).collect();
-        let order = inst.deep(0, &goals, 1000.0).unwrap().unwrap();
+        let order = inst.deep(0, &goals).unwrap().unwrap();
         assert!((inst.length(0, &order) - 20.0).abs() < 1e-9, "{order:?}");
     }
 
