@@ -68,7 +68,28 @@ def segment_free(blocked: np.ndarray, clearance: float, a, b) -> bool:
     inside = touching & (np.abs(mx - cx) < 0.5 - EPS) & (np.abs(my - cy) < 0.5 - EPS)
     if inside.any():
         return False
-    return not _crosses_pinch(blocked, a, b)
+    return not _crosses_pinch(blocked, a, b) and not _along_inner_edge(blocked, a, b)
+
+
+def _along_inner_edge(blocked, a, b) -> bool:
+    """An axis-parallel piece on an edge between two blocked cells (outside = blocked)."""
+    h, w = blocked.shape
+    padded = np.ones((h + 2, w + 2), bool)
+    padded[1:-1, 1:-1] = blocked
+    if abs(a[0] - b[0]) < EPS:  # vertical: the edge x = k + 0.5 between columns k and k + 1
+        k = a[0] - 0.5
+        if abs(k - round(k)) > EPS:
+            return False
+        k = int(round(k))
+        lo, hi = min(a[1], b[1]), max(a[1], b[1])
+        for y in range(int(np.floor(lo + 0.5)) - 1, int(np.ceil(hi + 0.5)) + 1):
+            both = padded[y + 1, k + 1] and padded[y + 1, k + 2] if -1 <= y < h and -1 <= k < w else False
+            if both and min(hi, y + 0.5) - max(lo, y - 0.5) > EPS:
+                return True
+        return False
+    if abs(a[1] - b[1]) < EPS:
+        return _along_inner_edge(blocked.T, (a[1], a[0]), (b[1], b[0]))
+    return False
 
 
 def _crosses_pinch(blocked, a, b) -> bool:

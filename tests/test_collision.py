@@ -44,6 +44,12 @@ def test_corner_cutting_rule():
     assert grid.segment_free((0, 0), (1, 1), 0.0)      # touching is allowed at clearance 0
 
 
+def test_edge_between_two_blocked_cells_is_inside_the_wall():
+    grid = multigoal.OccupancyGrid([[False, False, False], [True, True, False], [False, False, False]])
+    assert not grid.segment_free((0.5, 0.6), (0.5, 1.4), 0.0)
+    assert grid.segment_free((0.0, 0.5), (1.5, 0.5), 0.0)
+
+
 def test_pinch_point_is_not_a_passage():
     grid = multigoal.OccupancyGrid([[False, True], [True, False]])
     assert not grid.segment_free((0, 0), (1, 1), 0.0)

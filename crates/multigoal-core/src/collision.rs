@@ -6,9 +6,9 @@
 //! corners, which is the MovingAI no-corner-cutting rule.
 //!
 //! `c = 0` means "touching is allowed": a segment is free iff it stays inside the map, does not
-//! enter the open interior of any obstacle square and does not pass through a *pinch point*, the
-//! corner where two diagonally adjacent blocked squares meet while the other two cells there are
-//! free (such a corner is not a passage).
+//! enter the interior of the obstacles (the open interior of a square, or an edge shared by two
+//! blocked squares) and does not pass through a *pinch point*, the corner where two diagonally
+//! adjacent blocked squares meet while the other two cells there are free (not a passage).
 
 use std::sync::Arc;
 
@@ -128,7 +128,7 @@ impl CollisionModel {
             if free && self.grid.is_blocked(x, y) {
                 let centre = Point::new(x as f64, y as f64);
                 free = if c == 0.0 {
-                    !segment_enters_square(a, b, centre) && !self.touches_pinch(a, b, x, y)
+                    !segment_enters_square(a, b, centre) && !self.touches_pinch(a, b, x, y) && !self.runs_inside_wall(a, b, x, y)
                 } else {
                     segment_square_distance(a, b, centre) >= c - EPS
                 };
@@ -143,6 +143,26 @@ impl CollisionModel {
         let (w, h) = (self.grid.width() as f64, self.grid.height() as f64);
         let margin = (p.x + 0.5).min(w - 0.5 - p.x).min(p.y + 0.5).min(h - 0.5 - p.y);
         margin >= self.clearance - EPS
+    }
+
+    /// Whether the segment runs (over a positive length) along an edge of blocked cell `(x, y)`
+    /// whose other side is blocked too: that edge is inside the obstacle, not on its boundary.
+    fn runs_inside_wall(&self, a: Point, b: Point, x: i64, y: i64) -> bool {
+        let (xf, yf) = (x as f64, y as f64);
+        for (dx, dy) in [(1i64, 0i64), (-1, 0), (0, 1), (0, -1)] {
+            if !self.grid.is_blocked(x + dx, y + dy) {
+                continue;
+            }
+            // the shared edge: on the line `along` = `line`, spanning `centre` +- 0.5 across it
+            let (line, ends, centre) = if dx != 0 { (xf + 0.5 * dx as f64, (a.x, b.x, a.y, b.y), yf) } else { (yf + 0.5 * dy as f64, (a.y, b.y, a.x, b.x), xf) };
+            let (p0, p1, q0, q1) = ends;
+            let on_line = (p0 - line).abs() < EPS && (p1 - line).abs() < EPS;
+            let overlap = q0.max(q1).min(centre + 0.5) - q0.min(q1).max(centre - 0.5);
+            if on_line && overlap > EPS {
+                return true;
+            }
+        }
+        false
     }
 
     /// Whether the segment contains a pinch corner of blocked cell `(x, y)`.
@@ -230,7 +250,7 @@ mod tests {
             }
             let centre = cell.centre();
             let hit = if c == 0.0 {
-                segment_enters_square(a, b, centre) || model.touches_pinch(a, b, cell.x, cell.y)
+                segment_enters_square(a, b, centre) || model.touches_pinch(a, b, cell.x, cell.y) || model.runs_inside_wall(a, b, cell.x, cell.y)
             } else {
                 segment_square_distance(a, b, centre) < c - EPS
             };
@@ -287,6 +307,16 @@ mod tests {
         assert!(model.is_free_segment(Point::new(0.0, 0.0), Point::new(1.0, 0.0)));
         let touching = CollisionModel::new(Arc::new(grid.clone()), 0.0).unwrap();
         assert!(touching.is_free_segment(Point::new(0.0, 0.0), Point::new(1.0, 1.0)));
+    }
+
+    #[test]
+    fn an_edge_between_two_blocked_cells_is_inside_the_wall() {
+        let grid = OccupancyGrid::from_rows(&["...", "@@.", "..."]).unwrap();
+        let model = CollisionModel::new(Arc::new(grid), 0.0).unwrap();
+        // along the shared edge x = 0.5 of the two blocked cells of row 1: not free
+        assert!(!model.is_free_segment(Point::new(0.5, 0.6), Point::new(0.5, 1.4)));
+        // along the outer edge y = 0.5 of the same wall: touching, free
+        assert!(model.is_free_segment(Point::new(0.0, 0.5), Point::new(1.5, 0.5)));
     }
 
     #[test]

@@ -31,11 +31,14 @@ fn corridor(grid: &OccupancyGrid, path: &[Point], margin: i64) -> (i64, i64, usi
     for w in path.windows(2) {
         for_each_candidate(grid, w[0], w[1], 0.5, |x, y| touched.push((x, y)));
     }
+    // One more ring than the corridor: the window's edge then runs along cells that are
+    // blocked in the window, so a path cannot follow the edge (which, as the outside of the
+    // window, would hide pinch points that the real map has there).
     for &(x, y) in &touched {
-        x0 = x0.min(x - margin);
-        y0 = y0.min(y - margin);
-        x1 = x1.max(x + margin);
-        y1 = y1.max(y + margin);
+        x0 = x0.min(x - margin - 1);
+        y0 = y0.min(y - margin - 1);
+        x1 = x1.max(x + margin + 1);
+        y1 = y1.max(y + margin + 1);
     }
     let (x0, y0) = (x0.max(0), y0.max(0));
     let (x1, y1) = (x1.min(grid.width() as i64 - 1), y1.min(grid.height() as i64 - 1));

@@ -102,13 +102,26 @@ pub fn piece_is_free(grid: &OccupancyGrid, clearance: f64, a: Point, b: Point) -
             }
             let (xf, yf) = (x as f64, y as f64);
             let (d, inside) = piece_square(a, b, xf - 0.5, xf + 0.5, yf - 0.5, yf + 0.5);
-            let hit = if clearance > 0.0 { d < clearance - TOL } else { inside || crosses_pinch(grid, a, b, x, y) };
+            let hit = if clearance > 0.0 { d < clearance - TOL } else { inside || crosses_pinch(grid, a, b, x, y) || along_inner_edge(grid, a, b, x, y) };
             if hit {
                 return false;
             }
         }
     }
     true
+}
+
+/// At clearance 0, an edge between two blocked cells lies inside the obstacle: a piece that
+/// runs along it over a positive length is not free.
+fn along_inner_edge(grid: &OccupancyGrid, a: Point, b: Point, x: i64, y: i64) -> bool {
+    let vertical = (a.x - b.x).abs() < TOL;
+    let horizontal = (a.y - b.y).abs() < TOL;
+    let (xf, yf) = (x as f64, y as f64);
+    let span = |lo: f64, hi: f64, c: f64| hi.min(c + 0.5) - lo.max(c - 0.5) > TOL;
+    (vertical && grid.is_blocked(x + 1, y) && (a.x - (xf + 0.5)).abs() < TOL && span(a.y.min(b.y), a.y.max(b.y), yf))
+        || (vertical && grid.is_blocked(x - 1, y) && (a.x - (xf - 0.5)).abs() < TOL && span(a.y.min(b.y), a.y.max(b.y), yf))
+        || (horizontal && grid.is_blocked(x, y + 1) && (a.y - (yf + 0.5)).abs() < TOL && span(a.x.min(b.x), a.x.max(b.x), xf))
+        || (horizontal && grid.is_blocked(x, y - 1) && (a.y - (yf - 0.5)).abs() < TOL && span(a.x.min(b.x), a.x.max(b.x), xf))
 }
 
 /// At clearance 0, a corner shared by two diagonal blocked cells with the other two cells free

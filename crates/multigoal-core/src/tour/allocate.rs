@@ -13,10 +13,13 @@
 //!    the robot and position where the objective grows least (for the makespan: the smallest
 //!    resulting makespan, then the smallest increase of the route).
 //! 2. Every route is ordered as a TSP of its own: exactly (dynamic programme) up to
-//!    [`EXACT_GOALS`] goals, otherwise by 2-opt and Or-opt on the route and by
-//!    [`improve_tour`] on its sub-matrix (an open route gets a dummy node at distance 0 from the
-//!    start and a large distance from every goal, so that the dummy closes the path from its
-//!    last goal back to the start).
+//!    [`EXACT_GOALS`] goals, otherwise by [`improve_tour`] on its sub-matrix (an open route gets
+//!    a dummy node at distance 0 from the start and a large distance from every goal, so that
+//!    the best tour runs start, goals, dummy, start: the dummy closes the path from its last
+//!    goal back to the start for free). With one robot this is the whole answer.
+//!    Whenever a move below changes a route, it is re-ordered: exactly when short, otherwise by
+//!    2-opt and Or-opt from its current order (every move up to 40 goals, beyond that only
+//!    moves towards the nearest goals).
 //! 3. Local search between routes: move one goal to the best position of another route, or
 //!    swap two goals of different routes, whenever the objective improves; the touched routes
 //!    are re-ordered after each move. Moves are tried towards the routes of the nearest goals
@@ -28,6 +31,10 @@
 //!    to 0 over the `rounds` rounds); the best allocation seen is kept.
 //! 5. Routes longer than [`EXACT_GOALS`] goals are ordered once more by [`improve_tour`], and
 //!    the local search runs again if that changed anything.
+//!
+//! With 50 robots and 200 random goals a run of the default 500 rounds takes some 80-200 ms
+//! (release build); on brute-forced instances of 2-3 robots and up to 8 goals it finds the
+//! optimum nearly always.
 
 use std::collections::VecDeque;
 use std::time::{Duration, Instant};
@@ -38,7 +45,8 @@ use rand_chacha::ChaCha8Rng;
 use crate::error::{PlanError, Result};
 use crate::tour::local_search::{improve_tour, LocalSearchSettings};
 
-/// Routes of up to this many goals are ordered exactly (2^9 x 9 states).
+/// Routes of up to this many goals are ordered exactly (2^7 x 7 states of the dynamic
+/// programme).
 pub const EXACT_GOALS: usize = 7;
 
 /// Routes of up to this many goals are improved by trying every 2-opt and Or-opt move;
@@ -126,8 +134,8 @@ pub struct AllocateSettings {
 }
 
 impl Default for AllocateSettings {
-    /// Makespan of closed routes, 500 ms at most, 500 rounds, and a light [`improve_tour`]
-    /// (500 kicks without improvement, 5000 at most).
+    /// Makespan of closed routes, 500 rounds within 500 ms, and a light [`improve_tour`]
+    /// (500 kicks without improvement, 5000 at most, 200 ms at most).
     fn default() -> Self {
         Self {
             objective: Objective::Makespan,
@@ -302,6 +310,19 @@ enum NearMove {
     TwoOpt { forward: bool, q: usize },
     /// The segment `lo..=hi` (one end a) goes next to c at `q`, after it or before it.
     OrOpt { lo: usize, hi: usize, q: usize, after: bool, a_at_lo: bool },
+}
+
+impl State {
+    /// The goals of route `r` if it is short (up to [`FULL_GOALS`]), else none: after a
+    /// change of a long route the local search only restarts near the goals that moved.
+    fn short(&self, r: usize) -> &[usize] {
+        let goals = &self.routes[r];
+        if goals.len() <= FULL_GOALS {
+            goals
+        } else {
+            &[]
+        }
+    }
 }
 
 /// The three longest routes (length, robot), longest first; missing ones are (0, END).
@@ -666,7 +687,6 @@ impl<'a> Instance<'a> {
     fn improve_sequence_near(&self, seq: &mut Vec<usize>) {
         let k = seq.len() - 2;
         let m = self.m;
-        let dd = |a: usize, b: usize| self.dist(a, b);
         let mut pos = vec![usize::MAX; self.n];
         for (i, &v) in seq.iter().enumerate().take(k + 1).skip(1) {
             pos[v - m] = i;
@@ -675,74 +695,7 @@ impl<'a> Instance<'a> {
         loop {
             let mut improved = false;
             for p in 1..=k {
-                let a = seq[p];
-                let near = &self.near_goals[(a - m) * self.kg..(a - m + 1) * self.kg];
-                let mut best_gain = self.eps;
-                let mut best: Option<NearMove> = None;
-                for forward in [true, false] {
-                    let pb = if forward { p + 1 } else { p - 1 };
-                    let d_ab = dd(a, seq[pb]);
-                    for &cg in near {
-                        let q = pos[cg];
-                        if q == usize::MAX {
-                            continue;
-                        }
-                        let g1 = d_ab - dd(a, seq[q]);
-                        if g1 <= self.eps {
-                            break;
-                        }
-                        let qd = if forward { q + 1 } else { q - 1 };
-                        if q == pb || qd == p {
-                            continue;
-                        }
-                        let gain = g1 + dd(seq[q], seq[qd]) - dd(seq[pb], seq[qd]);
-                        if gain > best_gain {
-                            best_gain = gain;
-                            best = Some(NearMove::TwoOpt { forward, q });
-                        }
-                    }
-                }
-                for len in 1..=MAX_OR_SEGMENT.min(k - 1) {
-                    for forward in [true, false] {
-                        if len == 1 && !forward {
-                            continue;
-                        }
-                        let (lo, hi) = if forward { (p, p + len - 1) } else { (p + 1 - len.min(p), p) };
-                        if hi > k || hi + 1 - lo != len {
-                            continue;
-                        }
-                        let (prev, next) = (seq[lo - 1], seq[hi + 1]);
-                        let other = if seq[lo] == a { seq[hi] } else { seq[lo] };
-                        let removed = dd(prev, seq[lo]) + dd(seq[hi], next) - dd(prev, next);
-                        if removed <= best_gain {
-                            continue;
-                        }
-                        for &cg in near {
-                            let q = pos[cg];
-                            if q == usize::MAX {
-                                continue;
-                            }
-                            let d_ca = dd(seq[q], a);
-                            if d_ca >= removed {
-                                break;
-                            }
-                            if (lo..=hi).contains(&q) {
-                                continue;
-                            }
-                            for qy in [q - 1, q + 1] {
-                                if (lo..=hi).contains(&qy) {
-                                    continue;
-                                }
-                                let gain = removed - d_ca - dd(other, seq[qy]) + dd(seq[q], seq[qy]);
-                                if gain > best_gain {
-                                    best_gain = gain;
-                                    best = Some(NearMove::OrOpt { lo, hi, q, after: qy == q + 1, a_at_lo: seq[lo] == a });
-                                }
-                            }
-                        }
-                    }
-                }
-                let (from, to) = match best {
+                let (from, to) = match self.best_near_move(seq, &pos, p) {
                     None => continue,
                     Some(NearMove::TwoOpt { forward, q }) => {
                         let (i, j) = match (forward, q > p) {
@@ -779,6 +732,82 @@ impl<'a> Instance<'a> {
                 break;
             }
         }
+    }
+
+    /// The best improving move of [`Self::improve_sequence_near`] that puts the goal a at
+    /// position `p` of `seq` next to one of its nearest goals; `pos` is the position of every
+    /// goal of the route (`usize::MAX` for the others).
+    fn best_near_move(&self, seq: &[usize], pos: &[usize], p: usize) -> Option<NearMove> {
+        let k = seq.len() - 2;
+        let dd = |a: usize, b: usize| self.dist(a, b);
+        let a = seq[p];
+        let near = &self.near_goals[(a - self.m) * self.kg..(a - self.m + 1) * self.kg];
+        let mut best_gain = self.eps;
+        let mut best: Option<NearMove> = None;
+        for forward in [true, false] {
+            let pb = if forward { p + 1 } else { p - 1 };
+            let d_ab = dd(a, seq[pb]);
+            for &cg in near {
+                let q = pos[cg];
+                if q == usize::MAX {
+                    continue;
+                }
+                let g1 = d_ab - dd(a, seq[q]);
+                if g1 <= self.eps {
+                    break;
+                }
+                let qd = if forward { q + 1 } else { q - 1 };
+                if q == pb || qd == p {
+                    continue;
+                }
+                let gain = g1 + dd(seq[q], seq[qd]) - dd(seq[pb], seq[qd]);
+                if gain > best_gain {
+                    best_gain = gain;
+                    best = Some(NearMove::TwoOpt { forward, q });
+                }
+            }
+        }
+        for len in 1..=MAX_OR_SEGMENT.min(k - 1) {
+            for forward in [true, false] {
+                if len == 1 && !forward {
+                    continue;
+                }
+                let (lo, hi) = if forward { (p, p + len - 1) } else { (p + 1 - len.min(p), p) };
+                if hi > k || hi + 1 - lo != len {
+                    continue;
+                }
+                let (prev, next) = (seq[lo - 1], seq[hi + 1]);
+                let other = if seq[lo] == a { seq[hi] } else { seq[lo] };
+                let removed = dd(prev, seq[lo]) + dd(seq[hi], next) - dd(prev, next);
+                if removed <= best_gain {
+                    continue;
+                }
+                for &cg in near {
+                    let q = pos[cg];
+                    if q == usize::MAX {
+                        continue;
+                    }
+                    let d_ca = dd(seq[q], a);
+                    if d_ca >= removed {
+                        break;
+                    }
+                    if (lo..=hi).contains(&q) {
+                        continue;
+                    }
+                    for qy in [q - 1, q + 1] {
+                        if (lo..=hi).contains(&qy) {
+                            continue;
+                        }
+                        let gain = removed - d_ca - dd(other, seq[qy]) + dd(seq[q], seq[qy]);
+                        if gain > best_gain {
+                            best_gain = gain;
+                            best = Some(NearMove::OrOpt { lo, hi, q, after: qy == q + 1, a_at_lo: seq[lo] == a });
+                        }
+                    }
+                }
+            }
+        }
+        best
     }
 
     /// Orders every route of more than [`EXACT_GOALS`] goals by [`improve_tour`], keeping the
@@ -942,7 +971,7 @@ impl<'a> Instance<'a> {
                 continue;
             };
             let near = &self.near_goals[g * self.kg..(g + 1) * self.kg];
-            let (ra, rb) = (self.short(st, a), self.short(st, b));
+            let (ra, rb) = (st.short(a), st.short(b));
             for &y in ra.iter().chain(rb).chain(near).chain(std::iter::once(&g)) {
                 if !queued[y] {
                     queued[y] = true;
@@ -1003,24 +1032,18 @@ impl<'a> Instance<'a> {
         for &r in &touched {
             self.polish(st, r);
         }
-        let near = removed.iter().flat_map(|&g| &self.near_goals[g * self.kg..(g + 1) * self.kg]);
-        let mut start: Vec<usize> = touched.iter().flat_map(|&r| self.short(st, r)).chain(near).copied().collect();
+        // Near goals of the removed ones only where a long route hides them.
+        let near = removed
+            .iter()
+            .filter(|&&g| st.routes[st.owner[g]].len() > FULL_GOALS)
+            .flat_map(|&g| &self.near_goals[g * self.kg..(g + 1) * self.kg]);
+        let mut start: Vec<usize> = touched.iter().flat_map(|&r| st.short(r)).chain(near).copied().collect();
         start.extend_from_slice(&removed);
         start.sort_unstable();
         start.dedup();
         start
     }
 
-    /// The goals of route `r` if it is short (up to [`FULL_GOALS`]), else none: after a
-    /// change of a long route the local search only restarts near the goals that moved.
-    fn short<'s>(&self, st: &'s State, r: usize) -> &'s [usize] {
-        let goals = &st.routes[r];
-        if goals.len() <= FULL_GOALS {
-            goals
-        } else {
-            &[]
-        }
-    }
 
     fn finish(&self, st: State) -> Allocation {
         let lengths: Vec<f64> = (0..self.m).map(|r| self.length(r, &st.routes[r])).collect();
@@ -1187,7 +1210,7 @@ mod tests {
     #[test]
     fn larger_instances_are_valid_and_trade_off() {
         let mut rng = ChaCha8Rng::seed_from_u64(31);
-        for (m, n) in [(3, 30), (5, 60), (10, 100), (2, 40)] {
+        for (m, n) in [(3, 30), (5, 60), (10, 100), (2, 40), (2, 150)] {
             let d = euclidean(&random_instance(m, n, 256.0, &mut rng));
             for open in [false, true] {
                 let mk = allocate(&d, m, n, &settings(Objective::Makespan, open, 2)).unwrap();
@@ -1296,6 +1319,39 @@ mod tests {
             assert_eq!(sorted, goals);
             assert_eq!(*seq.last().unwrap(), inst.tail(1));
             assert!(inst.length(1, &order) < 0.5 * inst.length(1, &goals));
+        }
+    }
+
+    #[test]
+    fn near_moves_keep_long_routes_consistent() {
+        let mut rng = ChaCha8Rng::seed_from_u64(46);
+        for open in [false, true] {
+            let (m, n) = (2, 150);
+            let d = euclidean(&random_instance(m, n, 100.0, &mut rng));
+            let max_d = d.iter().copied().fold(0.0, f64::max);
+            let inst = Instance::new(&d, m, n, &settings(Objective::Sum, open, 0), max_d, Instant::now());
+            let mut goals: Vec<usize> = (0..n).collect();
+            for i in (1..n).rev() {
+                goals.swap(i, rng.random_range(0..=i));
+            }
+            let sequence = |goals: &[usize]| -> Vec<usize> {
+                std::iter::once(0).chain(goals.iter().map(|&g| m + g)).chain(std::iter::once(inst.tail(0))).collect()
+            };
+            let (mut near, mut full) = (sequence(&goals), sequence(&goals));
+            inst.improve_sequence_near(&mut near);
+            inst.improve_sequence(&mut full);
+            let mut lengths = Vec::new();
+            for seq in [&near, &full] {
+                assert_eq!((seq[0], seq[n + 1]), (0, inst.tail(0)));
+                let order: Vec<usize> = seq[1..=n].iter().map(|&v| v - m).collect();
+                let mut sorted = order.clone();
+                sorted.sort_unstable();
+                assert_eq!(sorted, (0..n).collect::<Vec<_>>());
+                lengths.push(inst.length(0, &order));
+            }
+            let before = inst.length(0, &goals);
+            assert!(lengths[0] < 0.2 * before, "open={open}: {lengths:?} from {before}");
+            assert!(lengths[0] < 1.15 * lengths[1], "open={open}: near {} vs full {}", lengths[0], lengths[1]);
         }
     }
 

@@ -781,7 +781,7 @@ mod tests {
     /// Gap to the TSPLIB optimum, per instance and seed, with default settings. Run with
     /// `cargo test --release -p multigoal-core --lib -- --ignored --nocapture tsplib`.
     #[test]
-    #[ignore = "measurement; needs /work/shared/data/tsplib"]
+    #[ignore = "measurement; needs ../shared/data/tsplib next to the project"]
     #[allow(clippy::print_stdout)]
     fn tsplib_gaps() {
         let Some(instances) = read_tsplib() else {
