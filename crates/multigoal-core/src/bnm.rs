@@ -7,11 +7,12 @@
 //! collision model (its cell keeps the clearance and the move cuts no corner).
 //!
 //! When no boundary node is lower (the paper's Figure 4) the robot follows the obstacle
-//! boundary, keeping the obstacle on the side whose first move has the lower potential, until
-//! it stands on a cell lower than the cell where it was blocked that has a lower free boundary
-//! node; then it descends again. Every blocking cell is lower than the one before, so this
-//! ends. A boundary-following state (cell, heading) seen twice means that side cannot pass: the
-//! other side is tried from the blocking cell, and if both loop the segment fails. A step
+//! boundary until it stands on a cell lower than the cell where it was blocked that has a lower
+//! free boundary node; then it descends again. Which side to follow is the choice the paper
+//! leaves open: both sides are followed (in thought) up to their leave points and the shorter
+//! walk is taken, ties going to the side whose first move has the lower potential. Every
+//! blocking cell is lower than the one before, so this ends. A boundary-following state (cell,
+//! heading) seen twice means that side cannot pass; if both sides loop the segment fails. A step
 //! budget guards against anything else; a returned path never collides.
 
 use std::collections::HashSet;
@@ -174,8 +175,11 @@ impl Bnm {
                 continue;
             }
             detours += 1;
+            // Both sides are followed (the robot "looks" before it moves) and the shorter walk
+            // to a leave point is taken; ties go to the side the boundary nodes favour.
             let sides = run.preferred_sides(i);
-            let Some(walked) = sides.iter().find_map(|&side| run.follow(i, t, side)) else {
+            let walks: Vec<Vec<usize>> = sides.iter().filter_map(|&side| run.follow(i, t, side)).collect();
+            let Some(walked) = walks.into_iter().min_by_key(Vec::len) else {
                 let c = grid.cell(i);
                 let msg = format!("blocked at ({}, {}): following the obstacle boundary on either side returns to a state already visited", c.x, c.y);
                 return failed(grid, &path, detours, msg);
