@@ -227,26 +227,6 @@ mod tests {
     use crate::tour::tour_length;
     use rand::RngExt;
 
-    fn brute_force(n: usize, dist: &dyn Fn(usize, usize) -> f64) -> f64 {
-        fn permute(rest: &mut Vec<usize>, k: usize, dist: &dyn Fn(usize, usize) -> f64, best: &mut f64) {
-            if k == rest.len() {
-                let mut t = vec![0];
-                t.extend_from_slice(rest);
-                *best = best.min(tour_length(&t, dist));
-                return;
-            }
-            for i in k..rest.len() {
-                rest.swap(k, i);
-                permute(rest, k + 1, dist, best);
-                rest.swap(k, i);
-            }
-        }
-        let mut rest: Vec<usize> = (1..n).collect();
-        let mut best = f64::INFINITY;
-        permute(&mut rest, 0, dist, &mut best);
-        best
-    }
-
     #[test]
     fn ga_finds_the_optimum_on_small_instances() {
         let mut rng = ChaCha8Rng::seed_from_u64(42);
@@ -259,7 +239,8 @@ mod tests {
             sorted.sort_unstable();
             assert_eq!(sorted, (0..n).collect::<Vec<_>>());
             assert_eq!(tour[0], 0);
-            let opt = brute_force(n, &dist);
+            let matrix: Vec<f64> = (0..n * n).map(|k| dist(k / n, k % n)).collect();
+            let opt = crate::tour::testing::brute_force(&matrix, n);
             assert!((tour_length(&tour, dist) - opt).abs() < 1e-9, "trial {trial}: n={n} {} vs {opt}", tour_length(&tour, dist));
         }
     }

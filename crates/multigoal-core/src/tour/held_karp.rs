@@ -186,30 +186,6 @@ mod tests {
         (0..n * n).map(|k| (pts[k / n].0 - pts[k % n].0).hypot(pts[k / n].1 - pts[k % n].1)).collect()
     }
 
-    fn brute_force(d: &[f64], n: usize) -> f64 {
-        fn permute(rest: &mut [usize], k: usize, d: &[f64], n: usize, best: &mut f64) {
-            if k == rest.len() {
-                let mut t = vec![0];
-                t.extend_from_slice(rest);
-                *best = best.min(length(&t, d, n));
-                return;
-            }
-            for i in k..rest.len() {
-                rest.swap(k, i);
-                permute(rest, k + 1, d, n, best);
-                rest.swap(k, i);
-            }
-        }
-        let mut rest: Vec<usize> = (1..n).collect();
-        let mut best = f64::INFINITY;
-        permute(&mut rest, 0, d, n, &mut best);
-        if n < 2 {
-            0.0
-        } else {
-            best
-        }
-    }
-
     fn assert_tour(tour: &[usize], n: usize) {
         let mut sorted = tour.to_vec();
         sorted.sort_unstable();
@@ -229,7 +205,7 @@ mod tests {
             let d = euclidean(&pts);
             let tour = held_karp(&d, n, DEFAULT_EXACT_LIMIT).unwrap();
             assert_tour(&tour, n);
-            let opt = brute_force(&d, n);
+            let opt = crate::tour::testing::brute_force(&d, n);
             let got = length(&tour, &d, n);
             assert!((got - opt).abs() < 1e-9, "trial {trial}, n = {n}: {got} vs {opt}");
         }

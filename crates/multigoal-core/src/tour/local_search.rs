@@ -568,26 +568,6 @@ mod tests {
         LocalSearchSettings { time_limit_ms: 60_000.0, max_kicks: Some(kicks), seed, ..LocalSearchSettings::default() }
     }
 
-    fn brute_force(d: &[f64], n: usize) -> f64 {
-        fn permute(rest: &mut [usize], k: usize, d: &[f64], n: usize, best: &mut f64) {
-            if k == rest.len() {
-                let mut t = vec![0];
-                t.extend_from_slice(rest);
-                *best = best.min(length(&t, d, n));
-                return;
-            }
-            for i in k..rest.len() {
-                rest.swap(k, i);
-                permute(rest, k + 1, d, n, best);
-                rest.swap(k, i);
-            }
-        }
-        let mut rest: Vec<usize> = (1..n).collect();
-        let mut best = f64::INFINITY;
-        permute(&mut rest, 0, d, n, &mut best);
-        best
-    }
-
     #[test]
     fn tours_are_valid_and_not_longer_than_nearest_neighbour() {
         let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -620,7 +600,7 @@ mod tests {
             let d = euclidean(&random_points(n, &mut rng));
             let tour = improve_tour(&d, n, &settings(200, trial as u64)).unwrap();
             assert_tour(&tour, n);
-            let opt = brute_force(&d, n);
+            let opt = crate::tour::testing::brute_force(&d, n);
             let got = length(&tour, &d, n);
             assert!((got - opt).abs() < 1e-9, "trial {trial}, n = {n}: {got} vs {opt}");
         }

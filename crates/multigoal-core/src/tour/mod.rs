@@ -15,3 +15,32 @@ pub fn tour_length(order: &[usize], dist: impl Fn(usize, usize) -> f64) -> f64 {
     let closing = dist(order[order.len() - 1], order[0]);
     order.windows(2).map(|w| dist(w[0], w[1])).sum::<f64>() + closing
 }
+
+/// Test helpers shared by the ordering modules.
+#[cfg(test)]
+pub(crate) mod testing {
+    /// The optimal closed-tour length from goal 0 over a row-major `n` x `n` matrix, by
+    /// enumerating every order (small `n` only).
+    pub fn brute_force(d: &[f64], n: usize) -> f64 {
+        fn permute(rest: &mut [usize], k: usize, d: &[f64], n: usize, best: &mut f64) {
+            if k == rest.len() {
+                let mut t = vec![0];
+                t.extend_from_slice(rest);
+                *best = best.min(super::tour_length(&t, |a, b| d[a * n + b]));
+                return;
+            }
+            for i in k..rest.len() {
+                rest.swap(k, i);
+                permute(rest, k + 1, d, n, best);
+                rest.swap(k, i);
+            }
+        }
+        if n < 2 {
+            return 0.0;
+        }
+        let mut rest: Vec<usize> = (1..n).collect();
+        let mut best = f64::INFINITY;
+        permute(&mut rest, 0, d, n, &mut best);
+        best
+    }
+}
