@@ -180,6 +180,8 @@ def _default_title(plan: Plan) -> str:
     failed = plan.count("failed")
     if failed:
         text += f", {failed} failed"
+    if s.get("starts") is not None:  # fleets: the mode and the makespan say more than the planner
+        return text + f", {s.get('mode', '?')}, makespan {plan.makespan:.1f}"
     return text + f" ({s.get('order', '?')} + {s.get('planner', '?')} + {s.get('enhance', '?')})"
 
 
@@ -205,7 +207,7 @@ def plot_plan(grid: OccupancyGrid, plan: Plan, *, robot: int | None = None, show
     goals in tour order, closed (``show_tour``); the BNM initial feasible paths as a thin line
     with small circles at the waypoints (``show_initial``; only segments that have one); the
     final paths as a thick line (``show_path``); failed segments as a dotted grey straight
-    line between their endpoints with an ``x`` at the middle. Paths of consecutive segments
+    line between their endpoints with an ``x`` at the middle; a fleet robot's start as a square. Paths of consecutive segments
     are joined into one line per robot (a gap where they do not meet).
 
     One robot: red tour, blue paths. Several robots (``robot=None`` draws all, an id draws
@@ -230,6 +232,9 @@ def plot_plan(grid: OccupancyGrid, plan: Plan, *, robot: int | None = None, show
                     label=_label("tour", seen), gid="tour")
         _draw_segments(ax, r, path_colour, show_initial, show_path, seen)
         _draw_goals(ax, plan, r, tour_colour, show_order)
+        if plan.settings.get("starts") is not None:  # a fleet robot starts off its goals
+            ax.plot([r.start[0]], [r.start[1]], linestyle="none", marker="s", markersize=7, color=tour_colour,
+                    markeredgecolor="black", zorder=5, label=_label("start", seen), gid="start")
     _legend(ax, robots)
     ax.set_title(_default_title(plan) if title is None else title)
     return ax.figure
