@@ -50,6 +50,22 @@ def _load(args: argparse.Namespace) -> Any:
     return OccupancyGrid.load(args.map, **_map_options(args))
 
 
+def _add_goal_source(p: argparse.ArgumentParser) -> None:
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--goals", help="goal file: CSV (x,y per line), JSON, or MovingAI .scen")
+    src.add_argument("--random-goals", type=int, metavar="N", help="N random free, mutually reachable goals")
+    p.add_argument("--seed", type=int, default=0)
+
+
+def _goals(args: argparse.Namespace, grid: Any) -> Any:
+    """The goal file, or ``--random-goals`` drawn at the clearance with the seed."""
+    from .api import random_goals
+
+    if args.goals is not None:
+        return args.goals
+    return random_goals(grid, args.random_goals, clearance=args.clearance, seed=args.seed)
+
+
 def _add_map(p: argparse.ArgumentParser) -> None:
     p.add_argument("map", help="map file: MovingAI .map, ROS map_server .yaml, .png/.pgm image or .npy array")
     p.add_argument("--max-cells", type=int, help="refuse maps with more cells (default 67108864)")
@@ -73,13 +89,10 @@ def _summary(plan: Any) -> str:
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
-    from .api import plan as make_plan, random_goals
+    from .api import plan as make_plan
 
     grid = _load(args)
-    if args.goals is not None:
-        goals: Any = args.goals
-    else:
-        goals = random_goals(grid, args.random_goals, clearance=args.clearance, seed=args.seed)
+    goals = _goals(args, grid)
     result = make_plan(grid, goals, order=args.order, planner=args.planner, enhance=args.enhance,
                        clearance=args.clearance, seed=args.seed, potential=args.potential,
                        potential_weight=args.potential_weight, fallback=args.fallback, distance=args.distance,
@@ -171,12 +184,10 @@ def cmd_tsp(args: argparse.Namespace) -> int:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    from .api import random_goals
     from .compare import DEFAULT_COMBINATIONS, compare
 
     grid = _load(args)
-    goals: Any = args.goals if args.goals is not None else random_goals(grid, args.random_goals,
-                                                                          clearance=args.clearance, seed=args.seed)
+    goals = _goals(args, grid)
     rows = compare(grid, goals, combinations=args.combination or DEFAULT_COMBINATIONS, seed=args.seed,
                    clearance=args.clearance)
     if args.json:
@@ -231,10 +242,7 @@ def _build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("plan", help="plan a closed tour through goals; writes DIR/plan.json")
     _add_map(p)
-    src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--goals", help="goal file: CSV (x,y per line), JSON, or MovingAI .scen")
-    src.add_argument("--random-goals", type=int, metavar="N", help="N random free, mutually reachable goals")
-    p.add_argument("--seed", type=int, default=0)
+    _add_goal_source(p)
     _add_order(p)
     _add_planner(p, planner="bnm", enhance="pem", fallback="astar")
     p.add_argument("--robots", type=int, default=1, help="number of robots (a fleet when more than 1)")
@@ -282,10 +290,7 @@ def _build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("compare", help="one problem, several pipelines: tour length, gap to the best, time")
     _add_map(p)
-    src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--goals", help="goal file: CSV (x,y per line), JSON, or MovingAI .scen")
-    src.add_argument("--random-goals", type=int, metavar="N", help="N random free, mutually reachable goals")
-    p.add_argument("--seed", type=int, default=0)
+    _add_goal_source(p)
     p.add_argument("--clearance", type=float, default=0.5)
     p.add_argument("--combination", action="append", metavar="NAME|ORDER+DISTANCE+PLANNER+ENHANCE",
                    help="repeatable; presets: paper, astar, theta, taut, exact (default: all five)")

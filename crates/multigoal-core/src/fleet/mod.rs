@@ -37,7 +37,7 @@ use crate::search::components::{components, NOT_FREE};
 use crate::segment::SegmentPlanners;
 use crate::solution::{PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
 use crate::tour::allocate::{allocate, AllocateSettings, Objective};
-use prioritized::{plan_fleet, FleetBudget, RobotTask, Schedule};
+use prioritized::{flatten, plan_fleet, FleetBudget, RobotTask, Schedule};
 use reservations::{Reservations, Waypoint};
 
 /// How the goals are shared.
@@ -205,20 +205,13 @@ pub fn plan_fleet_tours(model: &CollisionModel, goals: &[Cell], starts: &[Cell],
 /// Timing-preserving PEM over every robot, each against the final trajectories of the others.
 fn enhance_all(model: &CollisionModel, tasks: &[RobotTask], schedules: &[Schedule], radius: f64) -> Vec<Vec<Vec<Waypoint>>> {
     let mut res = Reservations::new(model.grid(), radius);
-    let flat = |start: Cell, legs: &[Vec<Waypoint>]| {
-        let mut out = vec![Waypoint { t: 0.0, p: start.centre() }];
-        for leg in legs {
-            out.extend_from_slice(&leg[1..]);
-        }
-        out
-    };
     for (r, s) in schedules.iter().enumerate() {
-        res.add(r, flat(tasks[r].start, &s.legs));
+        res.add(r, flatten(tasks[r].start, &s.legs));
     }
     let mut out = Vec::with_capacity(schedules.len());
     for (r, s) in schedules.iter().enumerate() {
         let legs: Vec<Vec<Waypoint>> = s.legs.iter().map(|leg| enhance::enhance_leg(model, &res, r, leg)).collect();
-        res.replace(r, flat(tasks[r].start, &legs));
+        res.replace(r, flatten(tasks[r].start, &legs));
         out.push(legs);
     }
     out
@@ -254,15 +247,8 @@ fn robot_plan(id: usize, task: &RobotTask, route: &[usize], schedule: &Schedule,
         segments.push(seg);
         from = to;
     }
-    let trajectory = if schedule.failure.is_some() {
-        vec![(0.0, task.start.centre())]
-    } else {
-        let mut t = vec![(0.0, task.start.centre())];
-        for leg in legs {
-            t.extend(leg[1..].iter().map(|w| (w.t, w.p)));
-        }
-        t
-    };
+    let done: &[Vec<Waypoint>] = if schedule.failure.is_some() { &[] } else { legs };
+    let trajectory = flatten(task.start, done).iter().map(|w| (w.t, w.p)).collect();
     let length = segments.iter().map(|s| s.length).sum();
     RobotPlan { id, start: task.start.centre(), tour: route.to_vec(), segments, length, trajectory: Some(trajectory) }
 }

@@ -72,7 +72,8 @@ fn plan_robot(model: &CollisionModel, res: &Reservations, task: &RobotTask, robo
     Ok((legs, guided))
 }
 
-fn flatten(start: Cell, legs: &[Vec<Waypoint>]) -> Vec<Waypoint> {
+/// One robot's whole trajectory from its legs (each leg starts where the one before ended).
+pub fn flatten(start: Cell, legs: &[Vec<Waypoint>]) -> Vec<Waypoint> {
     let mut out = vec![Waypoint { t: 0.0, p: start.centre() }];
     for leg in legs {
         out.extend_from_slice(&leg[1..]);
