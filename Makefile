@@ -6,7 +6,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 OUT ?= out/demo
 
-.PHONY: demo test install rust-test lint pytest bench clean
+.PHONY: demo test install rust-test lint pytest bench fuzz stress clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -36,6 +36,17 @@ test: rust-test lint pytest
 bench: install
 	$(PY) -m pip install -q -r benchmarks/requirements.txt
 	$(PY) benchmarks/run_all.py
+
+# Coverage-guided fuzzing of every file parser (atheris), FUZZ_SECONDS per target.
+FUZZ_SECONDS ?= 60
+fuzz: install
+	$(PY) -m pip install -q -r fuzz/requirements.txt
+	$(PY) fuzz/run.py --seconds $(FUZZ_SECONDS)
+
+# Random planning at volume, every plan checked by the project's checker and an exact oracle.
+STRESS_INSTANCES ?= 100000
+stress: install
+	$(PY) tests/stress/run.py --instances $(STRESS_INSTANCES)
 
 clean:
 	rm -rf $(VENV) target out

@@ -11,6 +11,12 @@ import numpy as np
 EPS = 1e-9
 
 
+def _floor(clearance: float) -> float:
+    """The least distance that keeps ``clearance``: a relative tolerance, so a positive
+    clearance however small never accepts distance 0 (touching or inside an obstacle)."""
+    return -EPS if clearance == 0 else clearance - EPS * min(clearance, 1.0)
+
+
 def _point_square(px, py, cx, cy):
     dx = np.maximum(np.abs(px - cx) - 0.5, 0.0)
     dy = np.maximum(np.abs(py - cy) - 0.5, 0.0)
@@ -48,7 +54,7 @@ def segment_free(blocked: np.ndarray, clearance: float, a, b) -> bool:
     h, w = blocked.shape
     for p in (a, b):
         margin = min(p[0] + 0.5, w - 0.5 - p[0], p[1] + 0.5, h - 0.5 - p[1])
-        if margin < clearance - EPS:
+        if margin < _floor(clearance) or (clearance > 0 and margin <= 0):
             return False
     ys, xs = np.nonzero(blocked)
     cx, cy = xs.astype(float), ys.astype(float)
@@ -62,7 +68,7 @@ def segment_free(blocked: np.ndarray, clearance: float, a, b) -> bool:
             for sy in (-0.5, 0.5):
                 dist = np.minimum(dist, _point_segment(cx + sx, cy + sy, a, b))
         dist = np.where(touching, 0.0, dist)
-        return bool(np.all(dist >= clearance - EPS))
+        return bool(np.all((dist >= _floor(clearance)) & (dist > 0)))
     tm = 0.5 * (t0 + t1)
     mx, my = a[0] + tm * (b[0] - a[0]), a[1] + tm * (b[1] - a[1])
     inside = touching & (np.abs(mx - cx) < 0.5 - EPS) & (np.abs(my - cy) < 0.5 - EPS)

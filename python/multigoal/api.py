@@ -73,9 +73,16 @@ def _positive(name: str, value: Any) -> float:
     return float(value)
 
 
+#: The largest count (goals, robots, limits) any option accepts; larger is refused at once
+#: rather than overflowing a machine integer or being tried (checks against the map follow).
+MAX_COUNT = 2**32
+
+
 def _count(name: str, value: Any) -> int:
-    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or value < 0:
-        raise InvalidParameterError(f"{name} must be a non-negative integer, got {value!r}", name=name, value=value)
+    if isinstance(value, bool) or not isinstance(value, (int, np.integer)) or not 0 <= value <= MAX_COUNT:
+        shown = value if not isinstance(value, int) or abs(value) < 10**30 else f"an integer of {len(str(value))} digits"
+        raise InvalidParameterError(f"{name} must be an integer from 0 to {MAX_COUNT}, got {shown!r}", name=name,
+                                    value=value)
     return int(value)
 
 
@@ -139,12 +146,13 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = 
     :param robots: number of robots; more than one (or ``starts``) plans a fleet.
     :param mode: fleets: ``visit-all`` (every robot visits every goal, the paper) or ``split``
         (the goals are allocated among the robots).
-    :param robot_radius: robot radius in cells (default: the clearance); robots of a fleet keep
-        twice this distance from each other at every moment.
+    :param robot_radius: robot radius in cells, positive (default: the clearance, or 0.5 at
+        clearance 0); robots of a fleet keep twice this distance from each other at every moment.
     :param starts: fleets: ``(m, 2)`` start cells or a goal-format file of them (default:
         ``robots`` seeded random free cells).
     :param objective: split mode: ``makespan`` or ``sum`` of route lengths.
-    :param open_tours: split mode: routes end at their last goal instead of returning.
+    :param open_tours: split mode: routes end at their last goal instead of returning (refused
+        in visit-all mode, whose tours close).
     :param fleet: force (True) the fleet planner, with timed trajectories, even for one robot;
         by default it is used for more than one robot or when ``starts`` are given.
     :param potential: BNM potential, one of :data:`POTENTIALS`; ``potential_weight`` is its w.
@@ -163,11 +171,11 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = 
                          potential=potential, potential_weight=potential_weight, fallback=fallback, ga=ga,
                          exact_time_limit_ms=exact_time_limit_ms, distance=distance, exact_limit=exact_limit,
                          best_time_limit_ms=best_time_limit_ms)
-    radius = float(clearance if robot_radius is None else robot_radius)
-    if not (np.isfinite(radius) and radius >= 0):
-        raise InvalidParameterError(f"robot_radius must be a non-negative number of cells, got {robot_radius!r}",
-                                    name="robot_radius", value=robot_radius)
+    radius = _robot_radius(robot_radius, settings["clearance"])
     settings.update(robot_radius=radius, mode=_choice("mode", mode, MODES), robots=_count("robots", robots))
+    if open_tours and settings["mode"] == "visit-all":
+        raise InvalidParameterError("open tours apply to split mode only: in visit-all mode every robot's tour "
+                                    "returns to its start (as in the paper)", name="open_tours", value=open_tours)
     if starts is None and settings["robots"] == 1 and not fleet:
         raw = _core.plan_tour(g.model(clearance), pts, settings)
         return _plan_from_core(g, pts, settings, raw)
@@ -185,6 +193,22 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: str = 
     raw = _core.plan_fleet(g.model(clearance), pts, first, settings["robots"], settings)
     settings["starts"] = raw["starts"].tolist()
     return _plan_from_core(g, pts, settings, raw)
+
+
+#: The robot radius of a fleet planned at clearance 0 when none is given: robots then occupy
+#: their own cell (a radius of 0 would let robots pass through each other).
+DEFAULT_ROBOT_RADIUS_AT_ZERO_CLEARANCE = 0.5
+
+
+def _robot_radius(robot_radius: Any, clearance: float) -> float:
+    """The given radius (positive and finite), or the clearance, or 0.5 at clearance 0."""
+    if robot_radius is None:
+        return clearance if clearance > 0 else DEFAULT_ROBOT_RADIUS_AT_ZERO_CLEARANCE
+    if isinstance(robot_radius, bool) or not isinstance(robot_radius, (int, float, np.integer, np.floating)) or not (
+            np.isfinite(robot_radius) and robot_radius > 0):
+        raise InvalidParameterError(f"robot_radius must be a positive number of cells, got {robot_radius!r}",
+                                    name="robot_radius", value=robot_radius)
+    return float(robot_radius)
 
 
 def _plan_from_core(grid: OccupancyGrid, goals: np.ndarray, settings: dict[str, Any], raw: dict[str, Any]) -> Plan:
@@ -290,7 +314,6 @@ def random_goals(grid: OccupancyGrid | str | PathLike[str], count: int, *, clear
 
     :raises InvalidParameterError: if the largest connected free region is too small.
     """
-    if isinstance(count, bool) or not isinstance(count, (int, np.integer)) or count < 0:
-        raise InvalidParameterError(f"count must be a non-negative integer, got {count!r}", name="count", value=count)
+    count = _count("count", count)
     g = _as_grid(grid)
-    return _core.random_goals(g.model(clearance), int(count), _seed(seed))
+    return _core.random_goals(g.model(clearance), count, _seed(seed))

@@ -15,7 +15,7 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use crate::error::{PlanError, Result};
-use crate::geometry::{point_segment_distance, point_square_distance, segment_enters_square, segment_square_distance, EPS};
+use crate::geometry::{clearance_floor, point_segment_distance, point_square_distance, segment_enters_square, segment_square_distance, EPS, MIN_CLEARANCE};
 use crate::grid::{Cell, OccupancyGrid, Point};
 
 /// The eight moves of the 8-connected grid, counter-clockwise from +x (in image axes,
@@ -35,14 +35,20 @@ impl CollisionModel {
     /// Builds the model; precomputation is parallel over rows.
     ///
     /// # Errors
-    /// [`PlanError::InvalidParameter`] if the clearance is negative, not finite, or larger
-    /// than the map.
+    /// [`PlanError::InvalidParameter`] if the clearance is negative, not finite, larger
+    /// than the map, or positive but below [`MIN_CLEARANCE`].
     pub fn new(grid: Arc<OccupancyGrid>, clearance: f64) -> Result<Self> {
         let limit = grid.width().max(grid.height()) as f64;
         if !clearance.is_finite() || clearance < 0.0 || clearance > limit {
             return Err(PlanError::InvalidParameter {
                 name: "clearance",
                 message: format!("{clearance} (must be a finite number of cells from 0 to {limit})"),
+            });
+        }
+        if clearance > 0.0 && clearance < MIN_CLEARANCE {
+            return Err(PlanError::InvalidParameter {
+                name: "clearance",
+                message: format!("{clearance} (a positive clearance must be at least {MIN_CLEARANCE} cells; 0 allows touching)"),
             });
         }
         let cells = grid.cell_count();
@@ -130,7 +136,7 @@ impl CollisionModel {
                 free = if c == 0.0 {
                     !segment_enters_square(a, b, centre) && !self.touches_pinch(a, b, x, y) && !self.runs_inside_wall(a, b, x, y)
                 } else {
-                    segment_square_distance(a, b, centre) >= c - EPS
+                    segment_square_distance(a, b, centre) >= clearance_floor(c)
                 };
             }
         });
@@ -142,7 +148,7 @@ impl CollisionModel {
     fn inside_border(&self, p: Point) -> bool {
         let (w, h) = (self.grid.width() as f64, self.grid.height() as f64);
         let margin = (p.x + 0.5).min(w - 0.5 - p.x).min(p.y + 0.5).min(h - 0.5 - p.y);
-        margin >= self.clearance - EPS
+        margin >= clearance_floor(self.clearance)
     }
 
     /// Whether the segment runs (over a positive length) along an edge of blocked cell `(x, y)`
@@ -238,7 +244,8 @@ mod tests {
     fn brute_force_free(grid: &OccupancyGrid, c: f64, a: Point, b: Point) -> bool {
         let (w, h) = (grid.width() as f64, grid.height() as f64);
         for p in [a, b] {
-            if p.x < c - 0.5 - EPS || p.y < c - 0.5 - EPS || p.x > w - 0.5 - c + EPS || p.y > h - 0.5 - c + EPS {
+            let m = clearance_floor(c);
+            if p.x + 0.5 < m || p.y + 0.5 < m || w - 0.5 - p.x < m || h - 0.5 - p.y < m {
                 return false;
             }
         }
@@ -252,7 +259,7 @@ mod tests {
             let hit = if c == 0.0 {
                 segment_enters_square(a, b, centre) || model.touches_pinch(a, b, cell.x, cell.y) || model.runs_inside_wall(a, b, cell.x, cell.y)
             } else {
-                segment_square_distance(a, b, centre) < c - EPS
+                segment_square_distance(a, b, centre) < clearance_floor(c)
             };
             if hit {
                 return false;
@@ -265,7 +272,7 @@ mod tests {
         (2usize..12, 2usize..12).prop_flat_map(|(w, h)| {
             (
                 proptest::collection::vec(proptest::bool::weighted(0.25), w * h),
-                prop_oneof![Just(0.0), Just(0.5), 0.0f64..1.6],
+                prop_oneof![Just(0.0), Just(MIN_CLEARANCE), Just(0.5), (0.0f64..1.6).prop_map(|c| if c < MIN_CLEARANCE { 0.0 } else { c })],
                 (-1.0f64..w as f64, -1.0f64..h as f64, -1.0f64..w as f64, -1.0f64..h as f64),
             )
                 .prop_map(move |(cells, c, (ax, ay, bx, by))| {
@@ -319,6 +326,19 @@ mod tests {
         assert!(model.is_free_segment(Point::new(0.0, 0.5), Point::new(1.5, 0.5)));
     }
 
+    /// A positive clearance never admits the interior of an obstacle, however small.
+    #[test]
+    fn the_smallest_clearance_keeps_walls_closed() {
+        let grid = Arc::new(OccupancyGrid::from_rows(&["...@...", "...@...", "...@...", "...@...", "...@..."]).unwrap());
+        let model = CollisionModel::new(grid, MIN_CLEARANCE).unwrap();
+        assert!(!model.is_free_segment(Point::new(0.0, 2.0), Point::new(6.0, 2.0)));
+        assert!(!model.is_free_cell(Cell::new(3, 2)));
+        // touching the wall is not keeping a positive clearance
+        assert!(!model.is_free_point(Point::new(2.5, 2.0)));
+        assert!(model.is_free_point(Point::new(2.5 - 2.0 * MIN_CLEARANCE, 2.0)));
+        assert!((0..7).all(|x| (0..5).all(|y| model.is_free_cell(Cell::new(x, y)) == (x != 3))));
+    }
+
     #[test]
     fn pinch_points_are_not_passages_at_zero_clearance() {
         let grid = OccupancyGrid::from_rows(&[".@", "@."]).unwrap();
@@ -329,7 +349,7 @@ mod tests {
     #[test]
     fn bad_clearance_is_rejected() {
         let grid = OccupancyGrid::from_rows(&["..", ".."]).unwrap();
-        for c in [-0.1, f64::NAN, f64::INFINITY, 100.0] {
+        for c in [-0.1, f64::NAN, f64::INFINITY, 100.0, 1e-9, 1e-300, 0.99e-6] {
             assert!(CollisionModel::new(Arc::new(grid.clone()), c).is_err());
         }
     }

@@ -7,6 +7,25 @@ use crate::grid::Point;
 /// 0.49999999999999994).
 pub const EPS: f64 = 1e-9;
 
+/// The smallest positive clearance, in cells. Below it the rounding of the geometry (about
+/// 1e-16 per coordinate) is no longer small against the clearance, so a "free" answer could
+/// not be trusted; such clearances are refused and 0 (touching allowed) is the next choice.
+pub const MIN_CLEARANCE: f64 = 1e-6;
+
+/// The smallest distance that counts as keeping clearance `c > 0`.
+///
+/// The tolerance is relative for clearances up to one cell (`c (1 - EPS)`) and `EPS` above,
+/// so it absorbs rounding (0.49999999999999994 for an exact 0.5) but stays positive for every
+/// positive `c`: a point on or inside an obstacle (distance 0) is never free. At `c = 0` it
+/// is `-EPS` (touching allowed, with the same slack for rounding).
+pub fn clearance_floor(c: f64) -> f64 {
+    if c == 0.0 {
+        -EPS
+    } else {
+        c - EPS * c.min(1.0)
+    }
+}
+
 /// Half the side of an obstacle square.
 const HALF: f64 = 0.5;
 
@@ -89,6 +108,17 @@ pub fn segment_enters_square(a: Point, b: Point, centre: Point) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn clearance_floor_is_positive_for_every_positive_clearance() {
+        for c in [1e-300, 1e-12, 1e-9, MIN_CLEARANCE, 0.3, 0.5, 1.0, 1.5, 100.0] {
+            let f = clearance_floor(c);
+            assert!(f > 0.0 && f < c, "c = {c}: floor {f}");
+        }
+        assert!(clearance_floor(0.0) < 0.0);
+        // the rounding of an exact half-cell distance is absorbed
+        assert!(0.5f64.next_down() >= clearance_floor(0.5));
+    }
 
     #[test]
     fn diagonal_past_a_corner_touches_it() {

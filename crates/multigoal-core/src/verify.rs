@@ -82,13 +82,24 @@ fn dist_to_piece(c: Point, p: Point, q: Point) -> f64 {
     (c.x - p.x - t * ux).hypot(c.y - p.y - t * uy)
 }
 
+/// Whether distance `d` keeps `clearance`. A positive clearance is never kept at distance 0,
+/// whatever its size: the tolerance for rounding is relative (`c TOL`, at most `TOL`), so no
+/// small clearance can let a piece touch or cross an obstacle. At clearance 0, `-TOL` suffices.
+fn keeps(d: f64, clearance: f64) -> bool {
+    if clearance > 0.0 {
+        d > 0.0 && d >= clearance - TOL * clearance.min(1.0)
+    } else {
+        d >= -TOL
+    }
+}
+
 /// Whether the straight piece `a`-`b` keeps `clearance` from every obstacle square and the map
 /// border (at clearance 0: stays inside, enters no square, crosses no diagonal pinch corner).
 pub fn piece_is_free(grid: &OccupancyGrid, clearance: f64, a: Point, b: Point) -> bool {
     let (w, h) = (grid.width() as f64, grid.height() as f64);
-    let lo = clearance - 0.5 - TOL;
     for p in [a, b] {
-        if !(p.x >= lo && p.y >= lo && p.x <= w - 1.0 - lo && p.y <= h - 1.0 - lo) {
+        let margin = (p.x + 0.5).min(p.y + 0.5).min(w - 0.5 - p.x).min(h - 0.5 - p.y);
+        if !(margin.is_finite() && keeps(margin, clearance)) {
             return false;
         }
     }
@@ -102,7 +113,7 @@ pub fn piece_is_free(grid: &OccupancyGrid, clearance: f64, a: Point, b: Point) -
             }
             let (xf, yf) = (x as f64, y as f64);
             let (d, inside) = piece_square(a, b, xf - 0.5, xf + 0.5, yf - 0.5, yf + 0.5);
-            let hit = if clearance > 0.0 { d < clearance - TOL } else { inside || crosses_pinch(grid, a, b, x, y) || along_inner_edge(grid, a, b, x, y) };
+            let hit = if clearance > 0.0 { !keeps(d, clearance) } else { inside || crosses_pinch(grid, a, b, x, y) || along_inner_edge(grid, a, b, x, y) };
             if hit {
                 return false;
             }
@@ -283,12 +294,28 @@ mod tests {
         }
 
         #[test]
-        fn checker_agrees_with_the_collision_model(cells in proptest::collection::vec(proptest::bool::weighted(0.3), 64), c in prop_oneof![Just(0.0), Just(0.5), 0.0f64..1.2],
+        fn checker_agrees_with_the_collision_model(cells in proptest::collection::vec(proptest::bool::weighted(0.3), 64), c in prop_oneof![Just(0.0), Just(crate::geometry::MIN_CLEARANCE), Just(0.5), (0.0f64..1.2).prop_map(|c| if c < 1e-6 { 0.0 } else { c })],
                                                    ax in -1.0f64..8.0, ay in -1.0f64..8.0, bx in -1.0f64..8.0, by in -1.0f64..8.0) {
             let grid = OccupancyGrid::new(8, 8, cells, 100).unwrap();
             let model = CollisionModel::new(std::sync::Arc::new(grid.clone()), c).unwrap();
             let (a, b) = (Point::new(ax, ay), Point::new(bx, by));
             prop_assert_eq!(piece_is_free(&grid, c, a, b), model.is_free_segment(a, b));
         }
+    }
+
+    /// A plan may declare any clearance; however small, a positive one never lets a piece
+    /// through a wall or along its face (the planners refuse such clearances; the checker
+    /// must not be fooled by a plan file that claims one).
+    #[test]
+    fn tiny_clearances_do_not_open_walls() {
+        let grid = OccupancyGrid::from_rows(&["...@...", "...@...", "...@...", "...@...", "...@..."]).unwrap();
+        for c in [1e-300, 1e-12, 1e-9, 1e-7, 1e-6, 1e-3] {
+            assert!(!piece_is_free(&grid, c, Point::new(0.0, 2.0), Point::new(6.0, 2.0)), "c = {c}");
+            assert!(!piece_is_free(&grid, c, Point::new(2.5, 0.0), Point::new(2.5, 4.0)), "c = {c}: along the face");
+            assert!(!piece_is_free(&grid, c, Point::new(3.0, 2.0), Point::new(3.0, 2.0)), "c = {c}: inside");
+            assert!(!piece_is_free(&grid, c, Point::new(-0.5, 2.0), Point::new(-0.5, 2.0)), "c = {c}: on the border");
+            assert!(piece_is_free(&grid, c, Point::new(0.0, 0.0), Point::new(2.0, 4.0)), "c = {c}: free space");
+        }
+        assert!(piece_is_free(&grid, 0.0, Point::new(2.5, 0.0), Point::new(2.5, 4.0)), "touching at 0");
     }
 }

@@ -21,7 +21,9 @@ pub mod joint;
 pub mod prioritized;
 pub mod reservations;
 pub mod spacetime;
+pub mod spacing;
 
+use std::collections::HashSet;
 use std::time::Instant;
 
 use rand::{RngExt, SeedableRng};
@@ -39,6 +41,7 @@ use crate::solution::{PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, To
 use crate::tour::allocate::{allocate, AllocateSettings, Objective};
 use prioritized::{flatten, plan_fleet, FleetBudget, RobotTask, Schedule};
 use reservations::{Reservations, Waypoint};
+use spacing::StartSpacing;
 
 /// How the goals are shared.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -87,6 +90,7 @@ pub struct FleetSettings {
 pub fn validate_starts(model: &CollisionModel, starts: &[Cell], goals: &[Cell], radius: f64) -> Result<()> {
     let (label, _) = components(model);
     let grid = model.grid();
+    let mut spacing = StartSpacing::new(radius);
     for (i, &s) in starts.iter().enumerate() {
         if let Some(problem) = point_problem(model, s) {
             return Err(PlanError::InvalidPoint { role: "start", cell: s, problem });
@@ -96,11 +100,11 @@ pub fn validate_starts(model: &CollisionModel, starts: &[Cell], goals: &[Cell], 
                 return Err(PlanError::InvalidPoint { role: "start", cell: s, problem: PointProblem::Unreachable { from: vec![0] } });
             }
         }
-        for (j, &o) in starts[..i].iter().enumerate() {
-            if s.centre().distance(o.centre()) < 2.0 * radius - 1e-9 {
-                return Err(PlanError::InvalidParameter { name: "starts", message: format!("robots {j} and {i} start at ({}, {}) and ({}, {}), closer than twice the robot radius {radius}", o.x, o.y, s.x, s.y) });
-            }
+        if let Some(o) = spacing.conflict(s) {
+            let j = starts[..i].iter().position(|&p| p == o).unwrap_or(0);
+            return Err(PlanError::InvalidParameter { name: "starts", message: format!("robots {j} and {i} start at ({}, {}) and ({}, {}), closer than twice the robot radius {radius}", o.x, o.y, s.x, s.y) });
         }
+        spacing.insert(s);
     }
     Ok(())
 }
@@ -114,14 +118,21 @@ pub fn default_starts(model: &CollisionModel, goals: &[Cell], m: usize, radius: 
     let grid = model.grid();
     let (label, _) = components(model);
     let home = goals.first().map_or(NOT_FREE, |&g| label[grid.index(g)]);
-    let mut cells: Vec<usize> = (0..grid.cell_count()).filter(|&i| label[i] != NOT_FREE && label[i] == home && !goals.contains(&grid.cell(i))).collect();
+    let goal_cells: HashSet<Cell> = goals.iter().copied().collect();
+    let mut cells: Vec<usize> = (0..grid.cell_count()).filter(|&i| label[i] != NOT_FREE && label[i] == home && !goal_cells.contains(&grid.cell(i))).collect();
+    let available = cells.len();
+    // each start takes a cell of its own: refuse an impossible count before any drawing
+    if m > available {
+        return Err(PlanError::NotEnoughFreeCells { what: "robot starts", requested: m, available });
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0x5eed_57a7);
     let mut out: Vec<Cell> = Vec::with_capacity(m);
-    let available = cells.len();
+    let mut spacing = StartSpacing::new(radius);
     while out.len() < m && !cells.is_empty() {
         let k = rng.random_range(0..cells.len());
         let c = grid.cell(cells.swap_remove(k));
-        if out.iter().all(|o| o.centre().distance(c.centre()) >= 2.0 * radius - 1e-9) {
+        if spacing.conflict(c).is_none() {
+            spacing.insert(c);
             out.push(c);
         }
     }
@@ -251,4 +262,52 @@ fn robot_plan(id: usize, task: &RobotTask, route: &[usize], schedule: &Schedule,
     let trajectory = flatten(task.start, done).iter().map(|w| (w.t, w.p)).collect();
     let length = segments.iter().map(|s| s.length).sum();
     RobotPlan { id, start: task.start.centre(), tour: route.to_vec(), segments, length, trajectory: Some(trajectory) }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::OccupancyGrid;
+    use std::sync::Arc;
+
+    fn open_model(side: usize) -> CollisionModel {
+        let grid = OccupancyGrid::new(side, side, vec![false; side * side], side * side).unwrap();
+        CollisionModel::new(Arc::new(grid), 0.5).unwrap()
+    }
+
+    /// More robots than cells is refused before any start is drawn (it used to take minutes
+    /// on a 512x512 map, quadratic in the map).
+    #[test]
+    fn an_impossible_robot_count_is_refused_at_once() {
+        let model = open_model(512);
+        let goals = [Cell::new(0, 0), Cell::new(10, 10)];
+        let err = default_starts(&model, &goals, 1_000_000, 0.5, 1).unwrap_err();
+        assert!(matches!(err, PlanError::NotEnoughFreeCells { requested: 1_000_000, available, .. } if available == 512 * 512 - 2), "{err}");
+    }
+
+    /// Filling a map with starts is linear: every free cell but the goals gets one.
+    #[test]
+    fn starts_fill_every_free_cell_when_asked() {
+        let model = open_model(128);
+        let goals = [Cell::new(0, 0), Cell::new(10, 10)];
+        let starts = default_starts(&model, &goals, 128 * 128 - 2, 0.5, 7).unwrap();
+        let distinct: HashSet<Cell> = starts.iter().copied().collect();
+        assert_eq!(distinct.len(), 128 * 128 - 2);
+        assert!(!goals.iter().any(|g| distinct.contains(g)));
+        validate_starts(&model, &starts, &goals, 0.5).unwrap();
+    }
+
+    #[test]
+    fn starts_keep_twice_the_radius() {
+        let model = open_model(40);
+        let goals = [Cell::new(0, 0), Cell::new(10, 10)];
+        let starts = default_starts(&model, &goals, 30, 1.5, 3).unwrap();
+        for (i, a) in starts.iter().enumerate() {
+            for b in &starts[..i] {
+                assert!(a.centre().distance(b.centre()) >= 3.0 - 1e-9);
+            }
+        }
+        let close = [Cell::new(20, 20), Cell::new(22, 20)];
+        assert!(validate_starts(&model, &close, &goals, 1.5).is_err());
+    }
 }

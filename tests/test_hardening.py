@@ -1,0 +1,115 @@
+"""Regression tests of the hardening findings in the planners and the checker: tiny clearances,
+absurd robot counts, the fleet radius at clearance 0, open tours in visit-all mode."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import multigoal
+from multigoal import OccupancyGrid
+from multigoal.cli import main
+from multigoal.exceptions import InvalidGoalError, InvalidParameterError
+
+from geometry_oracle import segment_free
+
+#: 7 columns x 5 rows, column 3 blocked from top to bottom: no way from the left to the right.
+WALL = np.zeros((5, 7), dtype=bool)
+WALL[:, 3] = True
+PLANNERS = ("astar", "theta", "exact", "bnm")
+TINY = (1e-300, 1e-12, 1e-9, 1e-7, 0.99e-6)
+
+
+@pytest.fixture
+def wall() -> OccupancyGrid:
+    return OccupancyGrid.from_array(WALL)
+
+
+@pytest.mark.parametrize("clearance", TINY)
+def test_clearances_below_the_minimum_are_refused_everywhere(wall, clearance):
+    for call in (lambda: multigoal.find_path(wall, (0, 2), (6, 2), clearance=clearance),
+                 lambda: multigoal.plan(wall, [(0, 2), (6, 2)], clearance=clearance),
+                 lambda: multigoal.random_goals(wall, 3, clearance=clearance),
+                 lambda: wall.info(clearance),
+                 lambda: wall.free_cells(clearance)):
+        with pytest.raises(InvalidParameterError, match="at least 0.000001") as exc:
+            call()
+        assert exc.value.name == "clearance"
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+@pytest.mark.parametrize("clearance", (1e-6, 1e-3))
+def test_the_smallest_clearances_keep_the_wall_closed(wall, planner, clearance):
+    result = multigoal.find_path(wall, (0, 2), (6, 2), planner=planner, clearance=clearance)
+    assert result.status == "failed" and len(result.path) == 0
+    with pytest.raises(InvalidGoalError, match="cannot be reached") as exc:
+        multigoal.plan(wall, [(0, 2), (6, 2)], planner=planner, clearance=clearance, fallback="none")
+    assert exc.value.reason == "unreachable"
+
+
+@pytest.mark.parametrize("clearance", (1e-6, 1e-3))
+def test_free_cells_and_random_goals_stay_out_of_obstacles(wall, clearance):
+    free = wall.free_cells(clearance)
+    assert not free[WALL].any() and free[~WALL].all()
+    info = wall.info(clearance)
+    assert info["free_at_clearance"] == 30 and info["components"] == 2
+    for seed in range(20):
+        goals = multigoal.random_goals(wall, 10, clearance=clearance, seed=seed)
+        assert not WALL[goals[:, 1], goals[:, 0]].any()
+
+
+def test_the_checker_is_not_fooled_by_a_plan_claiming_a_tiny_clearance(wall):
+    """A plan made on an open map, then claimed at clearance 1e-9 on the walled map."""
+    open_map = OccupancyGrid.from_array(np.zeros_like(WALL))
+    plan = multigoal.plan(open_map, [(0, 2), (6, 2)], planner="astar", enhance="none", clearance=0.5)
+    assert multigoal.check(open_map, plan).valid
+    for clearance in TINY + (1e-6,):
+        plan.settings["clearance"] = clearance
+        report = multigoal.check(wall, plan)
+        assert not report.valid and any(p.kind == "collision" for p in report.problems), clearance
+    # the oracle of the tests agrees
+    assert not segment_free(WALL, 1e-9, (0.0, 2.0), (6.0, 2.0))
+
+
+def test_cli_refuses_a_tiny_clearance_with_one_line(tmp_path, capsys):
+    path = tmp_path / "wall.npy"
+    np.save(path, WALL.astype(np.uint8))
+    for argv in (["path", str(path), "--from", "0,2", "--to", "6,2", "--clearance", "1e-9"],
+                 ["info", str(path), "--clearance", "1e-9"],
+                 ["plan", str(path), "--random-goals", "3", "--clearance", "1e-9", "--out", str(tmp_path)]):
+        code = main(argv)
+        _, err = capsys.readouterr()
+        assert code == 2 and err.count("\n") == 1 and "clearance" in err, (argv, err)
+
+
+def test_an_impossible_robot_count_is_refused(tmp_path):
+    grid = OccupancyGrid.from_array(np.zeros((64, 64), dtype=bool))
+    with pytest.raises(InvalidParameterError, match="cannot place 1000000 distinct robot starts"):
+        multigoal.plan(grid, [(0, 0), (5, 5)], robots=10**6, mode="split")
+    for robots in (2**32 + 1, 10**30, -1):
+        with pytest.raises(InvalidParameterError, match="robots must be an integer from 0 to"):
+            multigoal.plan(grid, [(0, 0), (5, 5)], robots=robots)
+    with pytest.raises(InvalidParameterError, match="count must be an integer"):
+        multigoal.random_goals(grid, 10**30)
+
+
+def test_a_fleet_at_clearance_zero_gets_a_radius_of_half_a_cell():
+    grid = OccupancyGrid.from_array(np.zeros((8, 8), dtype=bool))
+    plan = multigoal.plan(grid, [(1, 1), (6, 6), (1, 6)], robots=2, clearance=0.0, seed=1)
+    assert plan.status == "ok" and plan.settings["robot_radius"] == 0.5
+    assert multigoal.check_fleet(grid, plan).valid
+    for radius in (0.0, -1.0, float("nan"), float("inf")):
+        with pytest.raises(InvalidParameterError, match="robot_radius must be a positive number"):
+            multigoal.plan(grid, [(1, 1), (6, 6)], robots=2, clearance=0.0, robot_radius=radius)
+
+
+def test_open_tours_are_refused_in_visit_all_mode():
+    grid = OccupancyGrid.from_array(np.zeros((8, 8), dtype=bool))
+    with pytest.raises(InvalidParameterError, match="open tours apply to split mode only") as exc:
+        multigoal.plan(grid, [(1, 1), (6, 6)], robots=2, open_tours=True)
+    assert exc.value.name == "open_tours"
+    plan = multigoal.plan(grid, [(1, 1), (6, 6), (1, 6)], robots=2, mode="split", open_tours=True, seed=2)
+    assert plan.status == "ok" and plan.settings["open"] is True
+    for robot in plan.robots:  # open routes end at their last goal
+        if robot.tour:
+            assert tuple(robot.segments[-1].path[-1]) == tuple(plan.goals[robot.tour[-1]])
