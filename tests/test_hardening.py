@@ -113,3 +113,15 @@ def test_open_tours_are_refused_in_visit_all_mode():
     for robot in plan.robots:  # open routes end at their last goal
         if robot.tour:
             assert tuple(robot.segments[-1].path[-1]) == tuple(plan.goals[robot.tour[-1]])
+
+
+def test_more_goals_than_the_distance_matrix_may_hold_are_refused():
+    grid = OccupancyGrid.from_array(np.zeros((150, 150), dtype=bool))
+    goals = np.argwhere(np.ones((150, 150), dtype=bool))[:, ::-1][:20001]
+    with pytest.raises(InvalidGoalError, match="20001 goals exceed the limit of 20000 goals") as exc:
+        multigoal.plan(grid, goals)
+    assert exc.value.reason == "too_many" and exc.value.other == (20001, 20000)
+    with pytest.raises(InvalidGoalError, match="exceed the limit of 20000 goals"):
+        multigoal.order_goals(np.random.default_rng(0).random((20001, 2)))
+    with pytest.raises(InvalidParameterError, match="exceed the limit of 20000 starts and goals together"):
+        multigoal.plan(grid, goals[:2], starts=goals[2:20001], mode="split")

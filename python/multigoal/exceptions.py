@@ -75,7 +75,7 @@ class GoalFormatError(MultigoalError, ValueError):
 class InvalidGoalError(MultigoalError, ValueError):
     """A goal is unusable. ``index`` is its position in the input (0-based, or None when the
     whole set is at fault), ``goal`` its (x, y), ``reason`` one of ``off_map``, ``obstacle``,
-    ``too_close``, ``duplicate``, ``unreachable``, ``too_few``, ``not_integer``; ``other`` the
+    ``too_close``, ``duplicate``, ``unreachable``, ``too_few``, ``too_many``, ``not_integer``; ``other`` the
     index of the duplicated goal or the goals it cannot reach."""
 
     def __init__(self, message: str, *, index: int | None = None, goal: tuple[float, float] | None = None,

@@ -108,6 +108,14 @@ pub enum PlanError {
         /// Goals needed.
         needed: usize,
     },
+    /// More goals than the ordering's n x n distance matrix is allowed to hold.
+    #[error("{count} goals exceed the limit of {limit} goals (the ordering keeps an n x n distance matrix: {} GB at {count} goals)", matrix_gb(*count))]
+    TooManyGoals {
+        /// Goals given.
+        count: usize,
+        /// The most goals accepted.
+        limit: usize,
+    },
     /// A start or end point of a single query is not acceptable.
     #[error("{role} point ({}, {}) {problem}", cell.x, cell.y)]
     InvalidPoint {
@@ -128,6 +136,11 @@ pub enum PlanError {
         /// Free cells in the largest connected region.
         available: usize,
     },
+}
+
+/// Size in GB (one decimal) of an n x n matrix of f64.
+fn matrix_gb(n: usize) -> String {
+    format!("{:.1}", (n as f64).powi(2) * 8.0 / 1e9)
 }
 
 /// Result type of the core.

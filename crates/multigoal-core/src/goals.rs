@@ -37,15 +37,32 @@ pub fn validate_point(model: &CollisionModel, role: &'static str, cell: Cell) ->
     }
 }
 
-/// Checks a goal set: at least `min_goals` goals, each free at the clearance, no duplicates,
-/// all mutually reachable.
+/// The most goals a plan or an ordering accepts: the orderings keep an n x n matrix of
+/// distances, 3.2 GB at this size; more would exhaust the memory of a usual machine.
+pub const MAX_GOALS: usize = 20_000;
+
+/// Refuses more than [`MAX_GOALS`] goals before any matrix is allocated.
 ///
 /// # Errors
-/// [`PlanError::TooFewGoals`] or [`PlanError::InvalidGoal`] for the first offending goal.
+/// [`PlanError::TooManyGoals`].
+pub fn check_goal_count(count: usize) -> Result<()> {
+    if count > MAX_GOALS {
+        return Err(PlanError::TooManyGoals { count, limit: MAX_GOALS });
+    }
+    Ok(())
+}
+
+/// Checks a goal set: at least `min_goals` and at most [`MAX_GOALS`] goals, each free at the
+/// clearance, no duplicates, all mutually reachable.
+///
+/// # Errors
+/// [`PlanError::TooFewGoals`], [`PlanError::TooManyGoals`] or [`PlanError::InvalidGoal`] for
+/// the first offending goal.
 pub fn validate_goals(model: &CollisionModel, goals: &[Cell], min_goals: usize) -> Result<()> {
     if goals.len() < min_goals {
         return Err(PlanError::TooFewGoals { count: goals.len(), needed: min_goals });
     }
+    check_goal_count(goals.len())?;
     let mut seen: HashMap<Cell, usize> = HashMap::with_capacity(goals.len());
     for (index, &cell) in goals.iter().enumerate() {
         if let Some(problem) = point_problem(model, cell) {
@@ -64,12 +81,15 @@ pub fn validate_goals(model: &CollisionModel, goals: &[Cell], min_goals: usize) 
 fn check_reachable(model: &CollisionModel, goals: &[Cell]) -> Result<()> {
     let (label, _) = components(model);
     let labels: Vec<u32> = goals.iter().map(|&g| label[model.grid().index(g)]).collect();
+    // groups in order of their first goal; a map from label to group keeps this linear
     let mut groups: Vec<(u32, Vec<usize>)> = Vec::new();
+    let mut group_of: HashMap<u32, usize> = HashMap::new();
     for (i, &l) in labels.iter().enumerate() {
-        match groups.iter_mut().find(|(gl, _)| *gl == l) {
-            Some((_, members)) => members.push(i),
-            None => groups.push((l, vec![i])),
-        }
+        let g = *group_of.entry(l).or_insert_with(|| {
+            groups.push((l, Vec::new()));
+            groups.len() - 1
+        });
+        groups[g].1.push(i);
     }
     if groups.len() <= 1 {
         return Ok(());
@@ -110,6 +130,30 @@ mod tests {
 
     fn grid() -> OccupancyGrid {
         OccupancyGrid::from_rows(&["...@...", "...@...", "...@..."]).unwrap()
+    }
+
+    #[test]
+    fn too_many_goals_are_refused_before_any_matrix() {
+        let side = 150;
+        let g = OccupancyGrid::new(side, side, vec![false; side * side], side * side).unwrap();
+        let m = CollisionModel::new(std::sync::Arc::new(g), 0.5).unwrap();
+        let goals: Vec<Cell> = (0..side * side).map(|i| Cell::new((i % side) as i64, (i / side) as i64)).take(MAX_GOALS + 1).collect();
+        assert!(matches!(validate_goals(&m, &goals, 2), Err(PlanError::TooManyGoals { count, limit: MAX_GOALS }) if count == MAX_GOALS + 1));
+        assert!(validate_goals(&m, &goals[..MAX_GOALS], 2).is_ok());
+    }
+
+    /// Goals spread over many components are grouped in linear time, and the largest group wins.
+    #[test]
+    fn unreachable_goals_among_many_components() {
+        // every other column blocked: 50 one-cell-wide corridors
+        let rows: Vec<String> = (0..5).map(|_| (0..100).map(|x| if x % 2 == 0 { '.' } else { '@' }).collect()).collect();
+        let rows: Vec<&str> = rows.iter().map(String::as_str).collect();
+        let g = OccupancyGrid::from_rows(&rows).unwrap();
+        let m = CollisionModel::new(std::sync::Arc::new(g), 0.0).unwrap();
+        let mut goals: Vec<Cell> = (0..50).map(|k| Cell::new(2 * k, 0)).collect();
+        goals.extend([Cell::new(98, 1), Cell::new(98, 2)]);
+        let err = validate_goals(&m, &goals, 2).unwrap_err();
+        assert!(matches!(err, PlanError::InvalidGoal { index: 0, problem: PointProblem::Unreachable { ref from }, .. } if from == &vec![49, 50, 51]), "{err}");
     }
 
     #[test]

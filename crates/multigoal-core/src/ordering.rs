@@ -106,5 +106,6 @@ pub fn order_matrix(d: &[f64], n: usize, settings: &TourSettings) -> Result<Vec<
 /// # Errors
 /// As [`order_matrix`].
 pub fn order_points(points: &[Point], settings: &TourSettings) -> Result<Vec<usize>> {
+    crate::goals::check_goal_count(points.len())?;
     order_matrix(&euclidean_matrix(points), points.len(), settings)
 }

@@ -87,6 +87,11 @@ fn fill(err: &PlanError, kw: &Bound<'_, PyDict>) -> PyResult<&'static str> {
             kw.set_item("other", count)?;
             "InvalidGoalError"
         }
+        PlanError::TooManyGoals { count, limit } => {
+            kw.set_item("reason", "too_many")?;
+            kw.set_item("other", (count, limit))?;
+            "InvalidGoalError"
+        }
         PlanError::InvalidPoint { role, cell, problem } => {
             kw.set_item("role", role)?;
             kw.set_item("point", (cell.x, cell.y))?;

@@ -31,7 +31,7 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::collision::CollisionModel;
 use crate::error::{PlanError, PointProblem, Result};
-use crate::goals::{point_problem, validate_goals};
+use crate::goals::{point_problem, validate_goals, MAX_GOALS};
 use crate::grid::{polyline_length, Cell, Point};
 use crate::ordering::{distance_matrix, order_matrix};
 use crate::pipeline::{ms, Enhance, TourSettings};
@@ -191,6 +191,13 @@ pub fn plan_fleet_tours(model: &CollisionModel, goals: &[Cell], starts: &[Cell],
         return Err(PlanError::InvalidParameter { name: "robots", message: "a fleet needs at least one robot".to_string() });
     }
     validate_goals(model, goals, 1)?;
+    if starts.len() + goals.len() > MAX_GOALS {
+        // starts and goals share one distance matrix
+        return Err(PlanError::InvalidParameter {
+            name: "robots",
+            message: format!("{} robots and {} goals exceed the limit of {MAX_GOALS} starts and goals together (one distance matrix holds them all)", starts.len(), goals.len()),
+        });
+    }
     validate_starts(model, starts, goals, settings.radius)?;
     let t_order = Instant::now();
     let routes = routes(model, goals, starts, settings)?;
@@ -295,6 +302,16 @@ mod tests {
         assert_eq!(distinct.len(), 128 * 128 - 2);
         assert!(!goals.iter().any(|g| distinct.contains(g)));
         validate_starts(&model, &starts, &goals, 0.5).unwrap();
+    }
+
+    #[test]
+    fn robots_and_goals_share_the_matrix_limit() {
+        let model = open_model(160);
+        let goals = [Cell::new(0, 0), Cell::new(10, 10)];
+        let starts = default_starts(&model, &goals, MAX_GOALS - 1, 0.5, 1).unwrap();
+        let settings = FleetSettings { mode: FleetMode::Split, objective: Objective::Makespan, open: false, radius: 0.5, tour: TourSettings::default(), budget: FleetBudget::default() };
+        let err = plan_fleet_tours(&model, &goals, &starts, &settings).unwrap_err();
+        assert!(matches!(err, PlanError::InvalidParameter { name: "robots", .. }), "{err}");
     }
 
     #[test]
