@@ -125,3 +125,18 @@ def test_more_goals_than_the_distance_matrix_may_hold_are_refused():
         multigoal.order_goals(np.random.default_rng(0).random((20001, 2)))
     with pytest.raises(InvalidParameterError, match="exceed the limit of 20000 starts and goals together"):
         multigoal.plan(grid, goals[:2], starts=goals[2:20001], mode="split")
+
+
+@pytest.mark.parametrize("point", [(2**70, 1), (1, -(2**64)), "ab", None, [1] * 1000, (1.5, 2)])
+def test_a_query_point_beyond_any_map_is_a_clear_error(point):
+    grid = OccupancyGrid.from_array(np.zeros((5, 5), dtype=bool))
+    with pytest.raises(InvalidParameterError) as exc:
+        multigoal.find_path(grid, (1, 1), point)
+    assert exc.value.name == "goal" and len(str(exc.value)) < 200
+
+
+def test_starts_that_cannot_be_spaced_say_why():
+    grid = OccupancyGrid.from_array(np.zeros((20, 20), dtype=bool))
+    with pytest.raises(InvalidParameterError, match="robot starts fit pairwise 2 x robot radius") as exc:
+        multigoal.plan(grid, [(1, 1), (5, 5)], robots=2, robot_radius=1e6)
+    assert exc.value.name == "robots"

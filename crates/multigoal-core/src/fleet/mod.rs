@@ -137,7 +137,14 @@ pub fn default_starts(model: &CollisionModel, goals: &[Cell], m: usize, radius: 
         }
     }
     if out.len() < m {
-        return Err(PlanError::NotEnoughFreeCells { what: "robot starts", requested: m, available });
+        return Err(PlanError::InvalidParameter {
+            name: "robots",
+            message: format!(
+                "{m} (only {} robot starts fit pairwise 2 x robot radius = {} cells apart in the free region of {available} cells; give fewer robots, a smaller robot radius, or the starts)",
+                out.len(),
+                2.0 * radius
+            ),
+        });
     }
     Ok(out)
 }
@@ -324,6 +331,8 @@ mod tests {
                 assert!(a.centre().distance(b.centre()) >= 3.0 - 1e-9);
             }
         }
+        let err = default_starts(&model, &goals, 400, 1.5, 3).unwrap_err();
+        assert!(err.to_string().contains("robot starts fit pairwise 2 x robot radius = 3 cells apart"), "{err}");
         let close = [Cell::new(20, 20), Cell::new(22, 20)];
         assert!(validate_starts(&model, &close, &goals, 1.5).is_err());
     }
