@@ -32,7 +32,7 @@ def test_clearances_below_the_minimum_are_refused_everywhere(wall, clearance):
                  lambda: multigoal.random_goals(wall, 3, clearance=clearance),
                  lambda: wall.info(clearance),
                  lambda: wall.free_cells(clearance)):
-        with pytest.raises(InvalidParameterError, match="at least 0.000001") as exc:
+        with pytest.raises(InvalidParameterError, match="at least 1e-6 cells") as exc:
             call()
         assert exc.value.name == "clearance"
 
@@ -140,3 +140,23 @@ def test_starts_that_cannot_be_spaced_say_why():
     with pytest.raises(InvalidParameterError, match="robot starts fit pairwise 2 x robot radius") as exc:
         multigoal.plan(grid, [(1, 1), (5, 5)], robots=2, robot_radius=1e6)
     assert exc.value.name == "robots"
+
+
+def test_a_path_of_one_point_has_length_plus_zero():
+    grid = OccupancyGrid.from_array(np.zeros((5, 5), dtype=bool))
+    result = multigoal.find_path(grid, (1, 1), (1, 1))
+    assert result.length == 0.0 and np.copysign(1.0, result.length) == 1.0
+
+
+@pytest.mark.parametrize("kwargs", [dict(order="best"), dict(robots=2, mode="split")])
+def test_time_limits_beyond_any_clock_mean_no_limit(kwargs):
+    grid = OccupancyGrid.from_array(np.zeros((12, 12), dtype=bool))
+    plan = multigoal.plan(grid, [(1, 1), (5, 5), (9, 9), (2, 8)], best_time_limit_ms=1e300, seed=1, **kwargs)
+    assert plan.status == "ok"
+
+
+def test_huge_numbers_in_messages_stay_short():
+    grid = OccupancyGrid.from_array(np.zeros((5, 5), dtype=bool))
+    with pytest.raises(InvalidParameterError, match=r"1e300 \(must be a finite number") as exc:
+        multigoal.find_path(grid, (1, 1), (1, 2), clearance=1e300)
+    assert len(str(exc.value)) < 120

@@ -42,13 +42,13 @@ impl CollisionModel {
         if !clearance.is_finite() || clearance < 0.0 || clearance > limit {
             return Err(PlanError::InvalidParameter {
                 name: "clearance",
-                message: format!("{clearance} (must be a finite number of cells from 0 to {limit})"),
+                message: format!("{clearance:?} (must be a finite number of cells from 0 to {limit})"),
             });
         }
         if clearance > 0.0 && clearance < MIN_CLEARANCE {
             return Err(PlanError::InvalidParameter {
                 name: "clearance",
-                message: format!("{clearance} (a positive clearance must be at least {MIN_CLEARANCE} cells; 0 allows touching)"),
+                message: format!("{clearance:?} (a positive clearance must be at least {MIN_CLEARANCE:?} cells; 0 allows touching)"),
             });
         }
         let cells = grid.cell_count();

@@ -41,7 +41,7 @@ impl std::fmt::Display for PointProblem {
             Self::InObstacle => write!(f, "is inside an obstacle"),
             Self::TooClose { clearance } => write!(
                 f,
-                "is closer than the clearance {clearance} to an obstacle or the map border"
+                "is closer than the clearance {clearance:?} to an obstacle or the map border"
             ),
             Self::Duplicate { first } => write!(f, "duplicates goal {first}"),
             Self::Unreachable { from } => {

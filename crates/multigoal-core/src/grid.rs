@@ -54,7 +54,13 @@ impl Point {
 
 /// Length of a polyline.
 pub fn polyline_length(points: &[Point]) -> f64 {
-    points.windows(2).map(|w| w[0].distance(w[1])).sum()
+    total(points.windows(2).map(|w| w[0].distance(w[1])))
+}
+
+/// The sum of `values`, starting from +0.0. (The standard `Sum` of f64 starts from -0.0, so an
+/// empty sum, the length of a path of one point, would be reported as "-0.000".)
+pub fn total(values: impl Iterator<Item = f64>) -> f64 {
+    values.fold(0.0, |a, b| a + b)
 }
 
 /// A static 2D occupancy grid: each cell is free or blocked.

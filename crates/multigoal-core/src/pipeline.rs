@@ -5,7 +5,7 @@ use std::time::Instant;
 use crate::collision::CollisionModel;
 use crate::error::{PlanError, Result};
 use crate::goals::validate_goals;
-use crate::grid::Cell;
+use crate::grid::{total, Cell};
 use crate::potential::PotentialKind;
 use crate::search::exact::ExactSettings;
 use crate::segment::SegmentPlanners;
@@ -170,7 +170,7 @@ pub fn plan_tour(model: &CollisionModel, goals: &[Cell], settings: &TourSettings
         let to = order[(k + 1) % order.len()];
         segments.push(planners.segment(settings, goals, from, to, &mut timings));
     }
-    let length = segments.iter().map(|s| s.length).sum();
+    let length = total(segments.iter().map(|s| s.length));
     let status = PlanStatus::from_segments(&segments);
     let robot = RobotPlan { id: 0, start: goals[order[0]].centre(), tour: order, segments, length, trajectory: None };
     timings.total_ms = ms(t0);

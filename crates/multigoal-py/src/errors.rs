@@ -5,10 +5,31 @@
 //! fills its attributes.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
+use std::sync::Mutex;
 
 use multigoal_core::{PlanError, PointProblem};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+
+/// Where the last panic happened, recorded by the quiet hook (a panic on a rayon worker
+/// reaches `run` on another thread, so this is shared, not thread-local).
+static LAST_PANIC_AT: Mutex<Option<String>> = Mutex::new(None);
+
+/// Replaces the default panic hook, which prints a multi-line report to stderr, with one that
+/// only records where the panic happened: the panic becomes one `InternalError` that says so.
+/// With `MULTIGOAL_TRACEBACK` set the default report is printed as well, for debugging.
+pub fn install_quiet_panic_hook() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let at = info.location().map(|l| format!("{}:{}", l.file(), l.line()));
+        if let Ok(mut last) = LAST_PANIC_AT.lock() {
+            *last = at;
+        }
+        if std::env::var_os("MULTIGOAL_TRACEBACK").is_some() {
+            default(info);
+        }
+    }));
+}
 
 /// Runs core work without the GIL; errors become exceptions and a panic becomes
 /// `multigoal.exceptions.InternalError` instead of crossing into Python.
@@ -22,7 +43,8 @@ pub fn run<T: Send>(py: Python<'_>, work: impl FnOnce() -> multigoal_core::Resul
                 .map(ToString::to_string)
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".to_string());
-            Err(make(py, "InternalError", &format!("internal error in the planner core: {text}"), None))
+            let at = LAST_PANIC_AT.lock().ok().and_then(|mut last| last.take()).map(|l| format!(" (at {l})")).unwrap_or_default();
+            Err(make(py, "InternalError", &format!("internal error in the planner core: {text}{at}"), None))
         }
     }
 }

@@ -17,6 +17,7 @@ use pyo3::prelude::*;
 
 #[pymodule]
 fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    errors::install_quiet_panic_hook();
     m.add_class::<grid::PyGrid>()?;
     m.add_class::<grid::PyCollisionModel>()?;
     m.add_function(wrap_pyfunction!(search::find_path, m)?)?;

@@ -32,7 +32,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::collision::CollisionModel;
 use crate::error::{PlanError, PointProblem, Result};
 use crate::goals::{point_problem, validate_goals, MAX_GOALS};
-use crate::grid::{polyline_length, Cell, Point};
+use crate::grid::{polyline_length, total, Cell, Point};
 use crate::ordering::{distance_matrix, order_matrix};
 use crate::pipeline::{ms, Enhance, TourSettings};
 use crate::search::components::{components, NOT_FREE};
@@ -222,7 +222,7 @@ pub fn plan_fleet_tours(model: &CollisionModel, goals: &[Cell], starts: &[Cell],
     let robots: Vec<RobotPlan> = (0..starts.len()).map(|r| robot_plan(r, &tasks[r], &routes[r], &schedules[r], &enhanced[r])).collect();
     let segments: Vec<&Segment> = robots.iter().flat_map(|r| &r.segments).collect();
     let status = PlanStatus::from_segments(segments);
-    let length = robots.iter().map(|r| r.length).sum();
+    let length = total(robots.iter().map(|r| r.length));
     let timings = Timings { distances_ms: 0.0, order_ms, paths_ms, enhance_ms, total_ms: ms(t0) };
     Ok(TourPlan { status, goals: goals.to_vec(), robots, length, timings })
 }
@@ -274,7 +274,7 @@ fn robot_plan(id: usize, task: &RobotTask, route: &[usize], schedule: &Schedule,
     }
     let done: &[Vec<Waypoint>] = if schedule.failure.is_some() { &[] } else { legs };
     let trajectory = flatten(task.start, done).iter().map(|w| (w.t, w.p)).collect();
-    let length = segments.iter().map(|s| s.length).sum();
+    let length = total(segments.iter().map(|s| s.length));
     RobotPlan { id, start: task.start.centre(), tour: route.to_vec(), segments, length, trajectory: Some(trajectory) }
 }
 

@@ -163,7 +163,7 @@ impl AllocateSettings {
         if !(self.time_limit_ms.is_finite() && self.time_limit_ms > 0.0) {
             return Err(PlanError::InvalidParameter {
                 name: "time_limit_ms",
-                message: format!("{} (must be a positive number of milliseconds)", self.time_limit_ms),
+                message: format!("{:?} (must be a positive number of milliseconds)", self.time_limit_ms),
             });
         }
         self.local_search.validate()
@@ -387,7 +387,7 @@ impl<'a> Instance<'a> {
             ks,
             settings: *settings,
             start,
-            limit: Duration::from_secs_f64(settings.time_limit_ms / 1000.0),
+            limit: Duration::try_from_secs_f64(settings.time_limit_ms / 1000.0).unwrap_or(Duration::MAX),
         }
     }
 

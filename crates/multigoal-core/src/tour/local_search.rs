@@ -69,7 +69,7 @@ impl LocalSearchSettings {
         if !(self.time_limit_ms.is_finite() && self.time_limit_ms > 0.0) {
             return Err(PlanError::InvalidParameter {
                 name: "time_limit_ms",
-                message: format!("{} (must be a positive number of milliseconds)", self.time_limit_ms),
+                message: format!("{:?} (must be a positive number of milliseconds)", self.time_limit_ms),
             });
         }
         if self.neighbours == 0 || self.neighbours > 1000 {
@@ -354,7 +354,7 @@ impl Search {
 
     /// Local search, kicks, acceptance; leaves the best tour found in `self.best`.
     fn run(&mut self, settings: &LocalSearchSettings, start: Instant) {
-        let limit = Duration::from_secs_f64(settings.time_limit_ms / 1000.0);
+        let limit = Duration::try_from_secs_f64(settings.time_limit_ms / 1000.0).unwrap_or(Duration::MAX);
         let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
         for i in 0..self.n {
             self.push(self.tour.order[i]);
