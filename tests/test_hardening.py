@@ -160,3 +160,55 @@ def test_huge_numbers_in_messages_stay_short():
     with pytest.raises(InvalidParameterError, match=r"1e300 \(must be a finite number") as exc:
         multigoal.find_path(grid, (1, 1), (1, 2), clearance=1e300)
     assert len(str(exc.value)) < 120
+
+
+#: A maze found by the stress campaign (clearance 0, planner exact, visit-all): the guide of
+#: each leg was the exact path rounded to cells, which jumped through blocked cells.
+MAZE = ["@@@@@@@@@@@@@@@@@@@@@", "@.................@.@", "@@@.@.@.@@@@@@@@@.@.@", "@...@.@.........@...@",
+        "@.@.@.@@@.@@@.@.@@@.@", "@...@...@.......@...@", "@.@.@..@@.@@@@@@@.@@@", "@.@.......@.........@",
+        "@@@@@@@@@@@@@@@@@@@@@"]
+
+
+def _grid(rows):
+    return OccupancyGrid.from_array(_blocked(rows))
+
+
+@pytest.mark.parametrize("planner", PLANNERS)
+@pytest.mark.parametrize("clearance", (0.0, 0.5))
+def test_visit_all_follows_only_cell_paths_whatever_the_planner(planner, clearance):
+    grid = _grid(MAZE)
+    goals = [(5, 4), (10, 3), (1, 1), (19, 4), (10, 1), (15, 3), (5, 2)]
+    for robots in (1, 2):
+        plan = multigoal.plan(grid, goals, planner=planner, enhance="none", clearance=clearance, robots=robots,
+                              fleet=True, seed=3, order="exact", distance="geodesic")
+        assert multigoal.check_fleet(grid, plan).valid, (planner, robots)
+
+
+def test_a_fleet_goal_off_the_map_is_named_before_starts_are_drawn():
+    grid = OccupancyGrid.from_array(np.zeros((10, 10), dtype=bool))
+    with pytest.raises(InvalidGoalError, match="off the map") as exc:
+        multigoal.plan(grid, [(0, 10), (3, 3)], robots=2)
+    assert exc.value.index == 0 and exc.value.reason == "off_map"
+
+
+#: Found by the stress campaign: at clearance 1e-6 the taut path bends around corners at
+#: exactly the clearance, 1e-15 from it after rounding; the tolerance must cover that.
+CORNERS = ["....@...@..@..@..", "..........@......", "....@...@........", "@....@...@.....@.", ".@..@...@..@...@.",
+           "@@@@...@@......@@", "@.@@...@.@.@..@.@", "...........@@...@", ".@@...........@@.", ".......@@..@@...@",
+           "..@..@@...@..@@@.", "..@..@.......@...", "........@...@@@..", "..@@@...@..@..@@@", "....@.....@......",
+           "@@@..@.....@....@"]
+
+
+@pytest.mark.parametrize("planner,enhance", [("bnm", "taut"), ("exact", "none"), ("theta", "pem")])
+def test_paths_bent_at_the_smallest_clearance_check_as_free(planner, enhance):
+    grid, blocked = _grid(CORNERS), _blocked(CORNERS)
+    goals = multigoal.random_goals(grid, 12, clearance=1e-6, seed=5)
+    plan = multigoal.plan(grid, goals, planner=planner, enhance=enhance, clearance=1e-6, order="best")
+    assert plan.status == "ok" and multigoal.check(grid, plan).valid
+    for s in plan.segments:
+        pts = np.asarray(s.path, float)
+        assert all(segment_free(blocked, 1e-6, a, b) for a, b in zip(pts[:-1], pts[1:]))
+
+
+def _blocked(rows):
+    return np.array([[c == "@" for c in r] for r in rows])

@@ -12,17 +12,18 @@ pub const EPS: f64 = 1e-9;
 /// not be trusted; such clearances are refused and 0 (touching allowed) is the next choice.
 pub const MIN_CLEARANCE: f64 = 1e-6;
 
-/// The smallest distance that counts as keeping clearance `c > 0`.
+/// The smallest distance that counts as keeping clearance `c`.
 ///
-/// The tolerance is relative for clearances up to one cell (`c (1 - EPS)`) and `EPS` above,
-/// so it absorbs rounding (0.49999999999999994 for an exact 0.5) but stays positive for every
-/// positive `c`: a point on or inside an obstacle (distance 0) is never free. At `c = 0` it
-/// is `-EPS` (touching allowed, with the same slack for rounding).
+/// The tolerance `min(EPS, c / 1000)` absorbs rounding (0.49999999999999994 for an exact 0.5;
+/// about 1e-15 in the coordinates of a path bent around a corner at the clearance) but never
+/// reaches `c`: for every positive clearance the floor is positive, so a point on or inside an
+/// obstacle (distance 0) is never free. Every accepted clearance (at least [`MIN_CLEARANCE`])
+/// gets the full `EPS`. At `c = 0` it is `-EPS` (touching allowed, the same slack).
 pub fn clearance_floor(c: f64) -> f64 {
     if c == 0.0 {
         -EPS
     } else {
-        c - EPS * c.min(1.0)
+        c - EPS.min(c * 1e-3)
     }
 }
 

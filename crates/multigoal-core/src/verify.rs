@@ -83,11 +83,12 @@ fn dist_to_piece(c: Point, p: Point, q: Point) -> f64 {
 }
 
 /// Whether distance `d` keeps `clearance`. A positive clearance is never kept at distance 0,
-/// whatever its size: the tolerance for rounding is relative (`c TOL`, at most `TOL`), so no
-/// small clearance can let a piece touch or cross an obstacle. At clearance 0, `-TOL` suffices.
+/// whatever its size: the tolerance for rounding is at most a thousandth of the clearance
+/// (and at most `TOL`), so no small clearance can let a piece touch or cross an obstacle. At
+/// clearance 0, `-TOL` suffices.
 fn keeps(d: f64, clearance: f64) -> bool {
     if clearance > 0.0 {
-        d > 0.0 && d >= clearance - TOL * clearance.min(1.0)
+        d > 0.0 && d >= clearance - TOL.min(clearance / 1000.0)
     } else {
         d >= -TOL
     }

@@ -34,7 +34,7 @@ use crate::error::{PlanError, PointProblem, Result};
 use crate::goals::{point_problem, validate_goals, MAX_GOALS};
 use crate::grid::{polyline_length, total, Cell, Point};
 use crate::ordering::{distance_matrix, order_matrix};
-use crate::pipeline::{ms, Enhance, TourSettings};
+use crate::pipeline::{ms, Enhance, Planner, TourSettings};
 use crate::search::components::{components, NOT_FREE};
 use crate::segment::SegmentPlanners;
 use crate::solution::{PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
@@ -113,8 +113,11 @@ pub fn validate_starts(model: &CollisionModel, starts: &[Cell], goals: &[Cell], 
 /// pairwise at least 2 r apart, drawn with the seed.
 ///
 /// # Errors
-/// [`PlanError::NotEnoughFreeCells`] if they cannot be placed.
+/// Invalid goals (as [`validate_goals`]); [`PlanError::NotEnoughFreeCells`] for more robots
+/// than free cells; [`PlanError::InvalidParameter`] if they cannot be spaced.
 pub fn default_starts(model: &CollisionModel, goals: &[Cell], m: usize, radius: f64, seed: u64) -> Result<Vec<Cell>> {
+    // the starts are drawn in the goals' region: the goals must be valid first
+    validate_goals(model, goals, 1)?;
     let grid = model.grid();
     let (label, _) = components(model);
     let home = goals.first().map_or(NOT_FREE, |&g| label[grid.index(g)]);
@@ -170,7 +173,7 @@ fn routes(model: &CollisionModel, goals: &[Cell], starts: &[Cell], settings: &Fl
     }
 }
 
-fn task_of(planners: &mut SegmentPlanners<'_>, settings: &FleetSettings, start: Cell, route: &[usize], goals: &[Cell]) -> RobotTask {
+fn task_of(model: &CollisionModel, planners: &mut SegmentPlanners<'_>, settings: &FleetSettings, start: Cell, route: &[usize], goals: &[Cell]) -> RobotTask {
     let mut targets: Vec<Cell> = route.iter().map(|&g| goals[g]).collect();
     if !settings.open || settings.mode == FleetMode::VisitAll {
         targets.push(start);
@@ -178,14 +181,36 @@ fn task_of(planners: &mut SegmentPlanners<'_>, settings: &FleetSettings, start: 
     let mut guides = Vec::with_capacity(targets.len());
     let mut at = start;
     for &to in &targets {
-        let guide = (settings.mode == FleetMode::VisitAll && at != to)
-            .then(|| planners.run(settings.tour.planner, &settings.tour, at, to).ok())
-            .flatten()
-            .map(|raw| raw.points.iter().map(|p| Cell::new(p.x.round() as i64, p.y.round() as i64)).collect());
+        let guide = (settings.mode == FleetMode::VisitAll && at != to).then(|| guide_path(model, planners, settings, at, to)).flatten();
         guides.push(guide);
         at = to;
     }
     RobotTask { start, targets, guides }
+}
+
+/// The cell path a visit-all leg follows: the segment planner's path when it is one (BNM,
+/// A*); any-angle planners (Theta*, exact) bend between cell corners, so their grid
+/// counterpart, the A* path, is followed instead. A guide is followed without further
+/// collision tests, so only a chain of free unit moves of the model is accepted.
+fn guide_path(model: &CollisionModel, planners: &mut SegmentPlanners<'_>, settings: &FleetSettings, a: Cell, b: Cell) -> Option<Vec<Cell>> {
+    let planner = match settings.tour.planner {
+        Planner::Bnm => Planner::Bnm,
+        Planner::AStar | Planner::Theta | Planner::Exact => Planner::AStar,
+    };
+    let raw = planners.run(planner, &settings.tour, a, b).ok()?;
+    let cells: Vec<Cell> = raw.points.iter().map(|p| Cell::new(p.x.round() as i64, p.y.round() as i64)).collect();
+    let on_cells = raw.points.iter().zip(&cells).all(|(p, c)| p.x == c.x as f64 && p.y == c.y as f64);
+    (on_cells && is_move_chain(model, &cells)).then_some(cells)
+}
+
+/// Whether consecutive cells are joined by free unit moves of the model.
+fn is_move_chain(model: &CollisionModel, cells: &[Cell]) -> bool {
+    let grid = model.grid();
+    cells.iter().all(|&c| model.is_free_cell(c))
+        && cells.windows(2).all(|w| {
+            let (dx, dy) = (w[1].x - w[0].x, w[1].y - w[0].y);
+            crate::collision::DIRECTIONS.iter().position(|&d| d == (dx, dy)).is_some_and(|k| model.can_move(grid.index(w[0]), k))
+        })
 }
 
 /// Plans a fleet through `goals` from `starts`.
@@ -211,7 +236,7 @@ pub fn plan_fleet_tours(model: &CollisionModel, goals: &[Cell], starts: &[Cell],
     let order_ms = ms(t_order);
     let t_paths = Instant::now();
     let mut planners = SegmentPlanners::new(model);
-    let tasks: Vec<RobotTask> = starts.iter().zip(&routes).map(|(&s, r)| task_of(&mut planners, settings, s, r, goals)).collect();
+    let tasks: Vec<RobotTask> = starts.iter().zip(&routes).map(|(&s, r)| task_of(model, &mut planners, settings, s, r, goals)).collect();
     let mut order: Vec<usize> = (0..starts.len()).collect();
     order.sort_by_key(|&r| std::cmp::Reverse(tasks[r].targets.len()));
     let schedules = plan_fleet(model, &tasks, order, settings.radius, &settings.budget);
