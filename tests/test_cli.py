@@ -65,7 +65,7 @@ def test_path_and_info(capsys):
     (["plan", ARENA, "--random-goals", "100000"], "cannot place 100000 distinct goals"),
     (["path", ARENA, "--from", "0,0", "--to", "1,12"], "start point (0, 0) is inside an obstacle"),
     (["path", ARENA, "--from", "1,11", "--to", "99,12"], "goal point (99, 12) is off the map"),
-    (["plan", ARENA, "--random-goals", "3", "--clearance", "-2"], "invalid clearance"),
+    (["plan", ARENA, "--random-goals", "3", "--clearance", "-2"], "clearance must be a finite number from 0 to"),
     (["plan", ARENA, "--random-goals", "3", "--seed", "-2"], "seed must be"),
     (["plan", ARENA, "--random-goals", "1"], "need at least 2 goals, got 1"),
     (["path", ARENA, "--from", "1;1", "--to", "1,12"], "expected X,Y"),
@@ -109,3 +109,142 @@ def test_installed_entry_point(tmp_path):
                           capture_output=True, text=True, env={**os.environ, "PYTHONWARNINGS": "error"})
     assert done.returncode == 2
     assert "not found" in done.stderr and "Traceback" not in done.stderr
+
+
+HUGE = "9" * 30  # beyond 64 bits
+
+
+@pytest.mark.parametrize("argv,option", [
+    (["plan", ARENA, "--random-goals", "3", "--robots", HUGE], "--robots"),
+    (["plan", ARENA, "--random-goals", HUGE], "--random-goals"),
+    (["plan", ARENA, "--random-goals", "3", "--exact-limit", HUGE], "--exact-limit"),
+    (["plan", ARENA, "--random-goals", "3", "--max-cells", HUGE], "--max-cells"),
+    (["plan", ARENA, "--random-goals", "3", "--seed", HUGE], "--seed"),
+    (["plan", ARENA, "--random-goals", "3", "--seed", str(2**64)], "--seed"),
+    (["plan", ARENA, "--random-goals", "3", "--robots", "-1"], "--robots"),
+    (["plan", ARENA, "--random-goals", "3", "--robots", "1" * 5000], "--robots"),  # more digits than int() reads
+    (["plan", ARENA, "--random-goals", "3", "--clearance", "nan"], "--clearance"),
+    (["plan", ARENA, "--random-goals", "3", "--clearance", "inf"], "--clearance"),
+    (["plan", ARENA, "--random-goals", "3", "--clearance", "1e400"], "--clearance"),
+    (["plan", ARENA, "--random-goals", "3", "--potential-weight", "nan"], "--potential-weight"),
+    (["plan", ARENA, "--random-goals", "3", "--best-time-ms", "1e300"], "--best-time-ms"),
+    (["plan", ARENA, "--random-goals", "3", "--exact-time-ms", "-inf"], "--exact-time-ms"),  # a value, not an option
+    (["plan", ARENA, "--random-goals", "3", "--exact-time-ms", "0"], "--exact-time-ms"),
+    (["plan", ARENA, "--random-goals", "3", "--robots", "2", "--robot-radius", "nan"], "--robot-radius"),
+    (["plan", ARENA, "--random-goals", "3", "--threshold", "nan"], "--threshold"),
+    (["info", ARENA, "--clearance", "nan"], "--clearance"),
+    (["compare", ARENA, "--random-goals", "3", "--seed", HUGE], "--seed"),
+    (["tsp", "x.tsp", "--seed", HUGE], "--seed"),
+    (["tsp", "x.tsp", "--exact-limit", "26"], "--exact-limit"),
+    (["tsp", "x.tsp", "--best-time-ms", "nan"], "--best-time-ms"),
+    (["demo", "--seed", "-1"], "--seed"),
+    (["path", ARENA, "--from", f"{HUGE},1", "--to", "1,12"], "--from"),
+    (["path", ARENA, "--from", "1,11", "--to", "1,12", "--exact-time-ms", "inf"], "--exact-time-ms"),
+])
+def test_absurd_numbers_are_refused_by_the_parser(capsys, argv, option):
+    """No OverflowError and no planner run: one line naming the option and the allowed range."""
+    code, out, err = run(capsys, *argv)
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and f"argument {option}: " in err, err
+    assert " to " in err or " up to " in err  # the range
+    assert len(err) < 300  # the 5000 digits are not echoed back
+
+
+def test_the_bounds_themselves_are_accepted(capsys, tmp_path):
+    code, _, err = run(capsys, "plan", ARENA, "--random-goals", "3", "--seed", str(2**64 - 1), "--clearance", "-0",
+                       "--exact-limit", "25", "--out", str(tmp_path))
+    assert code == 0, err
+    assert json.loads((tmp_path / "plan.json").read_text())["settings"]["clearance"] == 0.0
+
+
+def test_help_shows_the_bounds(capsys):
+    code, out, _ = run(capsys, "plan", "--help")
+    text = " ".join(out.split())
+    assert code == 0 and "at most 1000000" in text and "18446744073709551615" in text and "at most 25" in text
+
+
+def test_negative_zero_is_printed_as_zero(capsys):
+    code, out, _ = run(capsys, "path", ARENA, "--from", "1,11", "--to", "1,11")
+    assert code == 0 and "length 0.00000 cells" in out and "-0" not in out
+    code, out, _ = run(capsys, "path", ARENA, "--from", "1,11", "--to", "1,11", "--json")
+    assert code == 0 and json.loads(out)["length"] == 0.0 and "-0" not in out
+
+
+def test_number_helpers():
+    from multigoal.cli import _clean, _fixed
+
+    assert [_fixed(v, 3) for v in (-0.0, -1e-12, -0.0004, -0.0006, 2.5)] == ["0.000", "0.000", "0.000", "-0.001",
+                                                                             "2.500"]
+    assert _clean({"a": [-0.0, float("nan"), float("inf"), 1.5], "b": "x"}) == {"a": [0.0, None, None, 1.5], "b": "x"}
+
+
+def test_a_negative_cell_reaches_the_planner(capsys):
+    """``--from -1,11`` is a cell, not an unknown option."""
+    code, _, err = run(capsys, "path", ARENA, "--from", "-1,11", "--to", "1,12")
+    assert code == 2 and "start point (-1, 11) is off the map" in err
+
+
+@pytest.mark.parametrize("argv,text", [
+    (["info", ""], "argument map: expected a path, got an empty string"),
+    (["plan", ARENA, "--goals", ""], "argument --goals: expected a path"),
+    (["plan", ARENA, "--random-goals", "3", "--out", ""], "argument --out: expected a path"),
+])
+def test_empty_paths_are_refused(capsys, argv, text):
+    code, _, err = run(capsys, *argv)
+    assert code == 2 and text in err and err.count("\n") == 1
+
+
+def test_out_must_be_a_folder_before_planning(capsys, tmp_path, monkeypatch):
+    (tmp_path / "file").write_text("x")
+    monkeypatch.setattr("multigoal.api.plan", lambda *a, **k: pytest.fail("planned although --out is unusable"))
+    for out, text in ((tmp_path / "file", "exists and is not a folder"),
+                      (tmp_path / "file" / "sub", f"{tmp_path / 'file'} is not a folder")):
+        code, _, err = run(capsys, "plan", ARENA, "--random-goals", "3", "--out", str(out))
+        assert code == 2 and f"--out {out}: {text}" in err and err.count("\n") == 1
+    code, _, err = run(capsys, "demo", "--no-pictures", "--out", str(tmp_path / "file"))
+    assert code == 2 and "exists and is not a folder" in err
+
+
+def test_goal_and_start_errors_name_their_file(capsys, tmp_path):
+    starts = tmp_path / "s.csv"
+    starts.write_text("1,11\n0,0\n")
+    code, _, err = run(capsys, "plan", ARENA, "--random-goals", "3", "--robots", "2", "--starts", str(starts),
+                       "--out", str(tmp_path))
+    assert code == 2 and f"{starts}: start point (0, 0) is inside an obstacle" in err
+    code, _, err = run(capsys, "compare", ARENA, "--random-goals", "1")
+    assert code == 2 and "--random-goals 1: need at least 2 goals, got 1" in err
+
+
+def test_an_internal_error_is_one_line_unless_the_traceback_is_asked_for(capsys, monkeypatch):
+    def boom(*_args, **_kwargs):
+        raise ZeroDivisionError("division by zero")
+
+    monkeypatch.setattr(multigoal.OccupancyGrid, "info", boom)
+    monkeypatch.delenv("MULTIGOAL_TRACEBACK", raising=False)
+    code, _, err = run(capsys, "info", ARENA)
+    assert code == 3 and err.count("\n") == 1
+    assert err.startswith("multigoal: internal error: ZeroDivisionError: division by zero")
+    assert "MULTIGOAL_TRACEBACK=1" in err
+    monkeypatch.setenv("MULTIGOAL_TRACEBACK", "1")
+    code, _, err = run(capsys, "info", ARENA)
+    assert code == 3 and err.startswith("Traceback") and err.splitlines()[-1].startswith("multigoal: internal error")
+
+
+def test_messages_with_line_breaks_are_one_line(capsys, monkeypatch):
+    def boom(*_args, **_kwargs):
+        raise multigoal.MapFormatError("first\nsecond\r\nthird", path="m.map")
+
+    monkeypatch.setattr(multigoal.OccupancyGrid, "load", classmethod(boom))
+    code, _, err = run(capsys, "info", "m.map")
+    assert code == 2 and err == "multigoal: error: m.map: first second third\n"
+
+
+def test_a_closed_stdout_is_quiet_with_exit_141(tmp_path):
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        done = subprocess.run([sys.executable, "-m", "multigoal.cli", "info", ARENA, "--json"], stdout=write_end,
+                              stderr=subprocess.PIPE, text=True, timeout=120)
+    finally:
+        os.close(write_end)
+    assert done.returncode == 141 and done.stderr == ""

@@ -9,7 +9,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from multigoal.exceptions import GoalFormatError, InvalidGoalError, InvalidParameterError, MapFileNotFoundError
+from multigoal.exceptions import (GoalFormatError, InvalidGoalError, InvalidParameterError, MapFileNotFoundError,
+                                  NonFiniteCoordinateError)
 from multigoal.io.goals import load_goals, load_scen, parse_goals, write_goals_csv
 from multigoal.io.maps import load_map
 
@@ -417,3 +418,103 @@ def test_parse_goals_large_unsigned() -> None:
         parse_goals(np.array([[1, 2**63]], dtype=np.uint64))
     assert exc.value.reason == "off_map" and exc.value.index == 0
     assert parse_goals(np.array([[1, 2]], dtype=np.uint64)).tolist() == [[1, 2]]
+
+
+# --------------------------------------------------------------------------------------------
+# Headers, non-finite values and hostile input
+
+
+@pytest.mark.parametrize("first", ["nan,nan", "inf,inf", "NaN, 1", "-inf 2", "Infinity,0", "nan\tnan"])
+def test_first_line_of_non_finite_numbers_is_an_error_not_a_header(tmp_path: Path, first: str) -> None:
+    path = write(tmp_path, "g.txt", f"{first}\n1,2\n3,4\n")
+    with pytest.raises(NonFiniteCoordinateError) as exc:
+        load_goals(path)
+    err = exc.value
+    assert isinstance(err, GoalFormatError) and isinstance(err, InvalidGoalError) and isinstance(err, ValueError)
+    check_goal_format_error(exc, path, 1)
+    check_not_integer(exc, 0)
+    assert "non-finite coordinate" in str(err) and len(err.goal) == 2
+
+
+def test_non_finite_on_a_later_line_and_in_other_formats(tmp_path: Path) -> None:
+    with pytest.raises(NonFiniteCoordinateError) as exc:
+        load_goals(write(tmp_path, "g.csv", "x,y\n1,2\ninf,0\n"))
+    assert exc.value.line == 3 and exc.value.index == 1
+    with pytest.raises(NonFiniteCoordinateError) as exc:
+        load_goals(write(tmp_path, "g.json", "[[1, 2], [NaN, 3]]"))
+    assert exc.value.index == 1 and exc.value.line is None
+    scen = "version 1\n0\tm.map\t8\t8\t1\t2\tnan\t4\t5\n"
+    with pytest.raises(NonFiniteCoordinateError) as exc:
+        load_goals(write(tmp_path, "g.scen", scen))
+    assert exc.value.line == 2
+    with pytest.raises(InvalidGoalError) as exc:  # in memory there is no file to name
+        parse_goals([(math.nan, 1)])
+    assert not isinstance(exc.value, GoalFormatError)
+
+
+@pytest.mark.parametrize(("header", "swapped"), [
+    ("x,y", False), ("X Y", False), ("y,x", True), ("Y, X", True), ("row,col", True), ("col,row", False),
+    ("goal_y,goal_x", True), ("goal-x goal-y", False), ("a,b", False), ("y,b", True), ("a,x", True),
+    ("Column 1,Column 2", False),
+])
+def test_header_sets_the_column_order(tmp_path: Path, header: str, swapped: bool) -> None:
+    sep = "," if "," in header else " "
+    goals = load_goals(write(tmp_path, "g.csv", f"{header}\n1{sep}2\n3{sep}4\n"))
+    assert goals.tolist() == ([[2, 1], [4, 3]] if swapped else [[1, 2], [3, 4]])
+
+
+@pytest.mark.parametrize(("header", "words"), [
+    ("x,x", "names the x column twice"), ("row, y", "names the y column twice"),
+    ("x,y,z", "header has 3 names, expected 2"), ("goals", "header has 1 name,"),
+])
+def test_bad_headers(tmp_path: Path, header: str, words: str) -> None:
+    path = write(tmp_path, "g.csv", f"{header}\n1,2\n")
+    with pytest.raises(GoalFormatError) as exc:
+        load_goals(path)
+    check_goal_format_error(exc, path, 1)
+    assert words in str(exc.value)
+
+
+def test_header_round_trip_with_swapped_columns(tmp_path: Path) -> None:
+    goals = load_goals(ARENA_SCEN)
+    path = write(tmp_path, "yx.csv", "y,x\n" + "".join(f"{y},{x}\n" for x, y in goals.tolist()))
+    np.testing.assert_array_equal(load_goals(path), goals)
+
+
+def test_deeply_nested_goal_json_names_the_file(tmp_path: Path) -> None:
+    path = write(tmp_path, "deep.json", "[" * 100_000)
+    with pytest.raises(GoalFormatError, match="nesting depth more than 64") as exc:
+        load_goals(path)
+    check_goal_format_error(exc, path, None)
+    with pytest.raises(GoalFormatError, match="nested too deeply for the JSON parser"):
+        load_goals(path, max_depth=10**6)  # the parser's own recursion limit, still our error
+
+
+def test_json_number_of_thousands_of_digits(tmp_path: Path) -> None:
+    path = write(tmp_path, "digits.json", "[[1, " + "9" * 5000 + "]]")
+    with pytest.raises(GoalFormatError, match="not valid JSON") as exc:
+        load_goals(path)
+    check_goal_format_error(exc, path, None)
+
+
+@pytest.mark.parametrize("text", [
+    "1," + "2" * 10**6 + "x\n", ",".join(["1"] * 10**5) + "\n", "x,y\n" + "a" * 10**6 + ",1\n",
+])
+def test_messages_stay_short(tmp_path: Path, text: str) -> None:
+    with pytest.raises(GoalFormatError) as exc:
+        load_goals(write(tmp_path, "long.csv", text))
+    assert len(str(exc.value)) < len(str(tmp_path)) + 250
+
+
+def test_json_goal_messages_stay_short(tmp_path: Path) -> None:
+    obj = [[1, 2], [list(range(10**5)), 1], {"x" * 10**5: 1}]
+    with pytest.raises(GoalFormatError) as exc:
+        load_goals(write(tmp_path, "g.json", json.dumps(obj)))
+    assert "goal 1" in str(exc.value) and len(str(exc.value)) < len(str(tmp_path)) + 200
+    with pytest.raises(GoalFormatError, match="needs keys 'x' and 'y'"):
+        parse_goals([{1: 2, "a": 3}])  # mixed key types cannot be sorted; the message does not try
+
+
+def test_many_blank_lines_are_read_lazily(tmp_path: Path) -> None:
+    path = write(tmp_path, "blank.csv", "\n" * 2_000_000 + "1,2\n")
+    assert load_goals(path).tolist() == [[1, 2]]

@@ -17,6 +17,7 @@ from multigoal.exceptions import (
     InvalidParameterError,
     MapFileNotFoundError,
     MapFormatError,
+    MapLimitError,
     MapSizeError,
 )
 from multigoal.grid import DEFAULT_MAX_CELLS
@@ -685,3 +686,106 @@ def test_npy_empty(tmp_path: Path) -> None:
     with pytest.raises(MapSizeError) as exc:
         load_map(path)
     assert (exc.value.width, exc.value.height) == (4, 0)
+
+
+# --------------------------------------------------------------------------------------------
+# ROS YAML: hostile fields, aliases, values PyYAML cannot build
+
+
+@pytest.mark.parametrize(("field", "value"), [
+    ("image", list(range(5000))), ("image", {"a" * 100_000: 1}), ("origin", list(range(5000))),
+    ("origin", "x" * 100_000), ("resolution", "1" * 100_000), ("resolution", list(range(5000))),
+    ("mode", "m" * 100_000), ("negate", [0] * 5000), ("occupied_thresh", 10**4000),
+], ids=lambda v: v if isinstance(v, str) and len(v) < 20 else type(v).__name__)
+def test_ros_huge_field_values_give_short_messages(tmp_path: Path, field: str, value: object) -> None:
+    path = ros_map(tmp_path)
+    doc = yaml.safe_load(path.read_text())
+    doc[field] = value
+    path.write_text(yaml.safe_dump(doc, width=10**9), encoding="utf-8")
+    if path.stat().st_size > 65536:
+        with pytest.raises(MapLimitError, match="max_yaml_bytes"):  # the first line of defence
+            load_map(path)
+    with pytest.raises(MapFormatError) as exc:  # the field checks, with the file limit raised
+        load_map(path, max_yaml_bytes=10**7)
+    check_format_error(exc, path, field=field)
+    assert len(str(exc.value)) < len(str(path)) + 200
+
+
+@pytest.mark.parametrize("alias_field", ["image", "origin", "resolution"])
+def test_ros_aliases_and_anchors_are_refused(tmp_path: Path, alias_field: str) -> None:
+    path = tmp_path / "alias.yaml"
+    ros_map(tmp_path)
+    path.write_text(f"base: &b [0, 0, 0]\nimage: maps/floor.pgm\nresolution: 0.05\n{alias_field}: *b\n")
+    with pytest.raises(MapFormatError, match="YAML anchor 'b': anchors and aliases") as exc:
+        load_map(path)
+    check_format_error(exc, path, line=1)
+    path.write_text("image: maps/floor.pgm\nresolution: &r 0.05\n")  # an anchor alone is refused too
+    with pytest.raises(MapFormatError, match="anchor 'r'"):
+        load_map(path)
+
+
+@pytest.mark.parametrize("text", [
+    "resolution: 2001-13-45\n", "resolution: " + "9" * 5000 + "\n", "origin: [2001-02-30, 0, 0]\n",
+    "resolution: !!python/object:os.system x\n", "resolution: !!binary 'notbase64!'\n", "---\na: 1\n---\nb: 2\n",
+    "resolution: 1.0e400\n", "resolution: .nan\n",
+])
+def test_ros_yaml_values_that_cannot_be_built(tmp_path: Path, text: str) -> None:
+    ros_map(tmp_path)
+    path = tmp_path / "odd.yaml"
+    path.write_text("image: maps/floor.pgm\n" + text)
+    with pytest.raises(MapFormatError) as exc:
+        load_map(path)
+    assert Path(exc.value.path) == path and "\n" not in str(exc.value)
+
+
+@pytest.mark.parametrize(("image", "words"), [
+    ("a\0b.pgm", "NUL character"), ("x" * 300 + ".pgm", "cannot use the file name"),
+    ("/dev/null", "not a regular file"),
+])
+def test_ros_image_names_that_are_not_usable_files(tmp_path: Path, image: str, words: str) -> None:
+    path = tmp_path / "floor.yaml"
+    path.write_text(yaml.safe_dump({"image": image, "resolution": 0.05}), encoding="utf-8")
+    with pytest.raises(MapFormatError, match=words) as exc:
+        load_map(path)
+    assert len(str(exc.value)) < len(str(path)) + 250
+
+
+def test_movingai_overlong_row_is_not_read_whole(tmp_path: Path) -> None:
+    path = write(tmp_path, "wide.map", "type octile\nheight 2\nwidth 3\nmap\n" + "." * 10**7 + "\n...\n")
+    tracemalloc.start()
+    try:
+        with pytest.raises(MapFormatError, match="row 0 has more than 5 characters, header says width 3"):
+            load_map(path)
+        _, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert peak < 2_000_000
+
+
+def test_blank_tail_of_many_lines(tmp_path: Path) -> None:
+    path = write(tmp_path, "tail.map", "type octile\nheight 1\nwidth 3\nmap\n...\n" + " \n" * 100_000)
+    assert load_map(path).width == 3
+    path = write(tmp_path, "extra.map", "type octile\nheight 1\nwidth 3\nmap\n...\n" + "\n" * 5 + "x\n")
+    with pytest.raises(MapFormatError, match="extra row") as exc:
+        load_map(path)
+    check_format_error(exc, path, line=11)
+
+
+def test_npy_bool_bytes_other_than_0_and_1_are_normalised(tmp_path: Path) -> None:
+    """numpy keeps any byte of a ``|b1`` array; the grid hands bool arrays to Rust, whose bool
+    must be exactly 0 or 1."""
+    path = tmp_path / "bytes.npy"
+    np.save(path, np.zeros((2, 3), dtype=bool))
+    raw = bytearray(path.read_bytes())
+    raw[-6], raw[-1] = 2, 255
+    path.write_bytes(bytes(raw))
+    grid = load_map(path)
+    assert grid.blocked.view(np.uint8).tolist() == [[1, 0, 0], [0, 0, 1]]
+
+
+def test_npy_garbled_header_is_a_format_error() -> None:
+    """Found by fuzzing: numpy's header parser raised tokenize.TokenError."""
+    path = Path(__file__).parent / "data" / "fuzz-regressions" / "npy" / "header-tokenize-error.npy"
+    with pytest.raises(MapFormatError, match="not a readable .npy file") as exc:
+        load_map(path)
+    check_format_error(exc, path)

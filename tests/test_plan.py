@@ -187,3 +187,173 @@ def test_map_size_limit():
     with pytest.raises(multigoal.MapFormatError, match="2-D"):
         multigoal.OccupancyGrid(np.zeros(5, bool))
     assert multigoal.OccupancyGrid(np.zeros((2, 2)), max_cells=4).width == 2
+
+
+# --------------------------------------------------------------------------------------------
+# The structural validator and the shipped JSON Schema agree
+
+
+def _valid_plans():
+    """Real plans of every kind: single robot, fleet with trajectories, exact with
+    optimal_length, and one with a failed segment."""
+    import copy
+
+    grid = multigoal.data.load("arena.map")
+    goals = multigoal.random_goals(grid, 3, seed=1)
+    single = multigoal.plan(grid, goals, seed=1).to_dict()
+    fleet = multigoal.plan(grid, goals, robots=2, mode="split", seed=1).to_dict()
+    exact = multigoal.plan(grid, goals[:2], planner="exact", seed=1).to_dict()
+    failed = copy.deepcopy(single)
+    seg = failed["robots"][0]["segments"][0]
+    seg.update(status="failed", message="no path", path=[])
+    failed["status"] = "partial"
+    return {"single": single, "fleet": fleet, "exact": exact, "failed": failed}
+
+
+def _edit(doc, path, value=None, delete=False):
+    """A deep copy of ``doc`` with the item at ``path`` replaced (or deleted)."""
+    import copy
+
+    out = copy.deepcopy(doc)
+    node = out
+    for key in path[:-1]:
+        node = node[key]
+    if delete:
+        del node[path[-1]]
+    else:
+        node[path[-1]] = value
+    return out
+
+
+S0 = ("robots", 0, "segments", 0)
+
+#: Single changes of a valid plan that keep it valid.
+VALID_EDITS = [
+    (("map", "width"), 49.0), (("map", "resolution"), 0.05), (("map", "origin"), [1, 2.5, 0]),
+    (("map", "source"), None), (("settings", "extra"), {"nested": [1, [2]]}), (("timings_ms", "extra"), -3.5),
+    (S0 + ("message",), "note"), (S0 + ("to_goal",), None), (S0 + ("path",), []), (S0 + ("optimal_length",), 0),
+    (("robots", 0, "tour"), []), (("goals",), []), (("robots", 0, "trajectory"), [[0, 1, 2], [1.5, 2, 3]]),
+    (("robots", 0, "segments"), []), (("unknown_key",), [1, 2]), (("robots", 0, "id"), 7.0),
+]
+
+#: Single faults: each breaks exactly one rule of the schema.
+INVALID_EDITS = [
+    (("schema",), "multigoal/plan@2"), (("schema",), 1), (("map",), []), (("map", "width"), 0),
+    (("map", "width"), 1.5), (("map", "height"), "5"), (("map", "height"), True), (("map", "resolution"), 0),
+    (("map", "resolution"), -1), (("map", "resolution"), "a"), (("map", "origin"), [1, 2]),
+    (("map", "origin"), [1, 2, "a"]), (("map", "origin"), "x"), (("map", "source"), 5),
+    (("settings", "mode"), "other"), (("settings", "seed"), -1), (("settings", "seed"), 1.5),
+    (("settings", "clearance"), -0.1), (("settings", "order"), None), (("settings", "robot_radius"), "r"),
+    (("goals",), [[1]]), (("goals",), [[1, 2, 3]]), (("goals",), [["a", 2]]), (("goals",), [[True, 1]]),
+    (("goals",), "x"), (("goals",), [[1, 2], None]), (("goals",), [[1, 2], [3, 4], [5, None]]), (("status",), "bad"),
+    (("length",), -1), (("length",), "1"), (("robots",), []), (("robots",), "x"), (("robots", 0, "id"), -1),
+    (("robots", 0, "id"), 0.5), (("robots", 0, "start"), [1]), (("robots", 0, "start"), [1, 2, 3]),
+    (("robots", 0, "tour"), [-1]), (("robots", 0, "tour"), [0, 1.5]), (("robots", 0, "tour"), ["a"]),
+    (("robots", 0, "tour"), [0, True]), (("robots", 0, "length"), -2), (("robots", 0, "segments"), "x"),
+    (("robots", 0, "segments"), [5]), (("robots", 0, "trajectory"), [[1, 2]]),
+    (("robots", 0, "trajectory"), [[0, 1, 2], [1, 2, "x"]]), (S0 + ("from",), [1]), (S0 + ("to",), ["a", 1]),
+    (S0 + ("to_goal",), -1), (S0 + ("to_goal",), "a"), (S0 + ("to_goal",), 1.5), (S0 + ("planner",), 5),
+    (S0 + ("status",), "great"), (S0 + ("message",), 5), (S0 + ("path",), [[1, 2], [3]]),
+    (S0 + ("path",), [[1, "2"]]), (S0 + ("path",), "p"), (S0 + ("initial_path",), [[1, 2], [3, 4, 5]]),
+    (S0 + ("length",), -1), (S0 + ("optimal_length",), -1), (S0 + ("optimal_length",), None),
+    (("timings_ms", "total"), -1), (("timings_ms", "extra"), "fast"), (("timings_ms",), None),
+]
+
+REQUIRED = {(): ["schema", "map", "settings", "goals", "status", "length", "robots", "timings_ms"],
+            ("map",): ["source", "width", "height", "resolution", "origin"],
+            ("settings",): ["order", "planner", "enhance", "clearance", "robot_radius", "mode", "seed"],
+            ("timings_ms",): ["order", "paths", "enhance", "total"],
+            ("robots", 0): ["id", "start", "tour", "length", "segments"],
+            S0: ["from", "to", "to_goal", "planner", "status", "path", "length"]}
+
+
+def _invalid_documents(valid):
+    docs = [_edit(valid, path, value) for path, value in INVALID_EDITS]
+    docs += [_edit(valid, where + (key,), delete=True) for where, keys in REQUIRED.items() for key in keys]
+    failed = _edit(_edit(valid, S0 + ("status",), "fallback"), S0 + ("message",), "x")
+    docs.append(_edit(failed, S0 + ("message",), delete=True))  # fallback without message
+    docs += [[], "plan", None, 5]
+    return docs
+
+
+def test_structural_validator_agrees_with_the_schema():
+    from multigoal.schema.plan1 import first_problem
+
+    schema = jsonschema.Draft202012Validator(plan_schema())
+    checked = 0
+    for name, valid in _valid_plans().items():
+        for doc in [valid] + [_edit(valid, path, value) for path, value in VALID_EDITS]:
+            assert schema.is_valid(doc), name
+            assert first_problem(doc) is None, (name, first_problem(doc))
+            checked += 1
+        for doc in _invalid_documents(valid):
+            error = jsonschema.exceptions.best_match(schema.iter_errors(doc))
+            assert error is not None, doc
+            problem = first_problem(doc)
+            assert problem is not None, (name, error.message)
+            where = "/".join(str(p) for p in error.absolute_path) or "(top level)"
+            assert problem[0] == where, (name, problem, error.message)
+            checked += 1
+    assert checked > 400
+
+
+def test_structural_messages_name_the_place_and_the_value(arena, tmp_path):
+    data = multigoal.plan(arena, multigoal.random_goals(arena, 3, seed=1)).to_dict()
+    n = 200_000
+    data["robots"][0]["segments"][0]["path"] = [[1, 2]] * (n - 1) + [[1, "x" * 1000]]
+    bad = tmp_path / "long.json"
+    bad.write_text(json.dumps(data))
+    with pytest.raises(multigoal.PlanFormatError) as info:
+        multigoal.Plan.from_json(bad)
+    message = str(info.value)
+    assert f"at robots/0/segments/0/path/{n - 1}/1: 'xxx" in message and "is not of type 'number'" in message
+    assert str(bad) in message and len(message) < 300 and "\n" not in message
+
+
+@pytest.mark.parametrize(("text", "where"), [
+    ('"length": NaN', "length"), ('"length": Infinity', "length"), ('"length": 1e999', "length"),
+])
+def test_non_finite_numbers_are_refused(arena, tmp_path, text, where):
+    data = json.dumps(multigoal.plan(arena, multigoal.random_goals(arena, 3, seed=1)).to_dict())
+    data = data.replace('"length": ' + data.split('"length": ')[1].split(",")[0], text, 1)
+    path = tmp_path / "nan.json"
+    path.write_text(data)
+    with pytest.raises(multigoal.PlanFormatError, match=f"at {where}: .* is not a finite number"):
+        multigoal.Plan.from_json(path)
+
+
+def test_points_beyond_float64_are_refused(arena):
+    data = multigoal.plan(arena, multigoal.random_goals(arena, 3, seed=1)).to_dict()
+    data["robots"][0]["segments"][0]["path"][0] = [10**400, 1]
+    with pytest.raises(multigoal.PlanFormatError, match="path/0/0: <integer of 400 digits> is not a finite number"):
+        multigoal.Plan.from_dict(data)
+
+
+def test_deep_plan_file_is_a_plan_format_error(tmp_path):
+    path = tmp_path / "deep.json"
+    path.write_text("[" * 100_000)
+    with pytest.raises(multigoal.PlanFormatError, match="nesting depth more than 64") as info:
+        multigoal.Plan.from_json(path)
+    assert info.value.path == path and info.value.limit == 64 and info.value.option == "max_depth"
+    with pytest.raises(multigoal.PlanFormatError, match="nested too deeply for the JSON parser"):
+        multigoal.Plan.from_json(path, max_depth=10**6)  # past the limit, Python's parser gives up: still ours
+    path.write_text('{"length": ' + "9" * 5000 + "}")
+    with pytest.raises(multigoal.PlanFormatError, match="not valid JSON"):
+        multigoal.Plan.from_json(path)
+
+
+def test_validation_does_not_need_jsonschema(arena, monkeypatch):
+    import sys
+
+    data = multigoal.plan(arena, multigoal.random_goals(arena, 3, seed=1)).to_dict()
+    monkeypatch.setitem(sys.modules, "jsonschema", None)  # importing it now fails
+    assert multigoal.Plan.from_dict(data).to_dict() == data
+    with pytest.raises(multigoal.PlanFormatError, match="robots/0/segments/1/status"):
+        multigoal.Plan.from_dict(_edit(data, ("robots", 0, "segments", 1, "status"), "great"))
+
+
+def test_goals_beyond_int64_are_a_format_error(arena):
+    data = multigoal.plan(arena, multigoal.random_goals(arena, 3, seed=1)).to_dict()
+    data["goals"][0] = [1e300, 0]  # integral and finite, so the schema allows it; no int64 holds it
+    with pytest.raises(multigoal.PlanFormatError, match="beyond"):
+        multigoal.Plan.from_dict(data)

@@ -469,3 +469,40 @@ def test_length_rejects_bad_input(coords: list, tour: list, name: str) -> None:
         with pytest.raises(InvalidParameterError) as exc:
             length(coords, tour)
         assert exc.value.name == name
+
+
+# --------------------------------------------------------------------------------------------
+# Hostile input: long numbers, huge declared sizes
+
+
+def test_long_digit_runs_are_matched_in_linear_time(tmp_path: Path) -> None:
+    """The number pattern once backtracked quadratically: 20,000 digits and a stray character
+    took 8 s, a megabyte of digits hours."""
+    import time
+
+    path = tmp_path / "long.tsp"
+    path.write_text("TYPE : TSP\nDIMENSION : 1\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 "
+                    + "1" * 1_000_000 + "x 0\n")
+    start = time.perf_counter()
+    with pytest.raises(GoalFormatError, match="x '1111") as exc:
+        load_tsp(path)
+    assert time.perf_counter() - start < 10  # linear: milliseconds
+    assert exc.value.line == 5 and len(str(exc.value)) < len(str(path)) + 100
+
+
+@pytest.mark.parametrize("text", [
+    "TYPE : TSP\nDIMENSION : " + "9" * 5000 + "\n", "TYPE : TOUR\nDIMENSION : 3\nTOUR_SECTION\n" + "1" * 5000 + "\n",
+])
+def test_integers_of_thousands_of_digits(tmp_path: Path, text: str) -> None:
+    path = tmp_path / ("x.tsp" if "TSP" in text else "x.tour")
+    path.write_text(text)
+    with pytest.raises(GoalFormatError, match="more than 18 digits"):
+        (load_tsp if path.suffix == ".tsp" else load_tour)(path)
+
+
+def test_huge_dimension_is_refused_before_allocation(tmp_path: Path) -> None:
+    path = tmp_path / "huge.tsp"
+    path.write_text("TYPE : TSP\nDIMENSION : 1000000000000\nEDGE_WEIGHT_TYPE : EUC_2D\nNODE_COORD_SECTION\n1 0 0\n")
+    with pytest.raises(GoalFormatError, match="DIMENSION 1000000000000 is above the limit of 1000000 nodes") as exc:
+        load_tsp(path)
+    assert exc.value.line == 2 and exc.value.path == path

@@ -1,36 +1,228 @@
 """The ``multigoal`` command line.
 
-Exit codes: 0 success; 1 a plan is partial or a check found problems; 2 bad input (the message
-names the input); 3 an internal error.
+Exit codes (docs/errors.md lists every error with an example message):
+
+* 0 success;
+* 1 a plan is partial (some segment failed), no path was found, or a check found problems;
+* 2 bad input: one line ``multigoal: error: ...`` naming the file or option at fault;
+* 3 an internal error (a bug): one line ``multigoal: internal error: ...``; set
+  ``MULTIGOAL_TRACEBACK=1`` to see the traceback as well;
+* 130 interrupted (Ctrl-C);
+* 141 standard output was closed early (``multigoal ... | head -1``), quietly, as a program
+  killed by SIGPIPE reports in a shell.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import math
+import os
+import re
 import sys
+import traceback
+from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Iterator, Sequence
 
-from .exceptions import InternalError, MultigoalError
+from .exceptions import InternalError, InvalidGoalError, InvalidParameterError, InvalidPointError, MultigoalError
 
 __all__ = ["main"]
 
 EXIT_OK, EXIT_PARTIAL, EXIT_INPUT, EXIT_INTERNAL = 0, 1, 2, 3
+#: 128 + SIGINT, what a shell reports for a program stopped by Ctrl-C.
+EXIT_INTERRUPTED = 130
+#: 128 + SIGPIPE, what a shell reports for a writer whose reader went away (``yes | head -1``),
+#: so scripts with ``set -o pipefail`` see multigoal behave like every other tool.
+EXIT_BROKEN_PIPE = 141
+#: Set this environment variable (to anything but empty or 0) to print the traceback of an
+#: internal error as well.
+TRACEBACK_ENV = "MULTIGOAL_TRACEBACK"
+
+# Bounds of the numeric options. They keep every value representable in the core (no
+# OverflowError) and refuse absurd ones at once; the planner then checks them against the map
+# (free cells, map size) with its own messages, and it also owns the minimum counts (at least one
+# robot, at least two goals), which is why the counts start at 0 here.
+MAX_SEED = 2**64 - 1  # the core's seeds are unsigned 64-bit
+MAX_COUNT = 10**6  # robots, random goals
+MAX_EXACT_LIMIT = 25  # the core's Held-Karp limit: the table for 25 goals takes gigabytes
+MAX_MAP_CELLS = 10**12
+MAX_COORDINATE = 10**12
+MAX_DISTANCE = 10**6  # clearance and robot radius, in cells
+MAX_WEIGHT = 10**6
+MAX_TIME_MS = 86_400_000  # one day
+
+
+class _Failure(Exception):
+    """Bad input found by the command line itself (or an input error it names better than the
+    library can); printed like every input error, exit 2."""
 
 
 class _Parser(argparse.ArgumentParser):
+    """argparse with one-line usage errors (exit 2) and cells such as ``-1,11`` read as values."""
+
+    def __init__(self, *args: Any, **kwargs: Any):
+        super().__init__(*args, **kwargs)
+        # Python 3.11 and 3.12 take only "-5" or "-.5" for a negative number, so "--from -1,11"
+        # read "-1,11" as an unknown option; 3.13 takes anything starting "-digit" as we do. "-inf"
+        # and "-nan" are values too, refused by the option's type with its range rather than
+        # reported as a missing argument. No option of ours looks like these, so none is shadowed.
+        self._negative_number_matcher = re.compile(r"^-(\.?\d|inf|nan)", re.IGNORECASE)
+
     def error(self, message: str) -> None:  # one line, exit 2, as for every input error
-        self.exit(EXIT_INPUT, f"{self.prog}: error: {message}\n")
+        self.exit(EXIT_INPUT, f"{self.prog}: error: {_one_line(message)}\n")
+
+
+# --------------------------------------------------------------------------------------------
+# Argument types: each refuses a bad value with one line that names the range.
+
+
+def _bounded_int(name: str, lo: int, hi: int) -> Callable[[str], int]:
+    """An argparse type: an integer from ``lo`` to ``hi`` (Python's int() syntax)."""
+
+    def parse(text: str) -> int:
+        try:
+            value = int(text)
+        except ValueError:  # also the refusal of int() to read more than 4300 digits
+            value = None
+        if value is None or not lo <= value <= hi:
+            raise argparse.ArgumentTypeError(f"{name} must be an integer from {lo} to {hi}, got {_shorten(text)!r}")
+        return value
+
+    return parse
+
+
+def _finite_float(name: str, lo: float, hi: float, *, positive: bool = False) -> Callable[[str], float]:
+    """An argparse type: a finite number from ``lo`` to ``hi`` (above ``lo`` if ``positive``);
+    nan and inf, which float() accepts, are refused."""
+    if positive:
+        wanted = f"a positive number up to {_bound(hi)}"
+    else:
+        wanted = f"a finite number from {_bound(lo)} to {_bound(hi)}"
+
+    def parse(text: str) -> float:
+        try:
+            value = float(text)
+        except ValueError:
+            value = math.nan
+        if not (math.isfinite(value) and (value > lo if positive else value >= lo) and value <= hi):
+            raise argparse.ArgumentTypeError(f"{name} must be {wanted}, got {_shorten(text)!r}")
+        return value + 0.0  # -0.0 becomes 0.0, so it is not recorded as "-0.0" in the plan
+
+    return parse
+
+
+def _bound(value: float) -> str:
+    """A bound as the user would type it: 1 rather than 1.0."""
+    return str(int(value)) if float(value).is_integer() else repr(float(value))
 
 
 def _xy(text: str) -> tuple[int, int]:
+    """An argparse type: a cell ``X,Y`` of two integers."""
     parts = text.replace(" ", "").split(",")
     try:
         x, y = (int(p) for p in parts)
     except ValueError:
-        raise argparse.ArgumentTypeError(f"expected X,Y with integer cells, got {text!r}") from None
+        raise argparse.ArgumentTypeError(f"expected X,Y with integer cells, got {_shorten(text)!r}") from None
+    if max(abs(x), abs(y)) > MAX_COORDINATE:
+        raise argparse.ArgumentTypeError(
+            f"cell coordinates must be from {-MAX_COORDINATE} to {MAX_COORDINATE}, got {_shorten(text)!r}")
     return x, y
+
+
+def _path_arg(text: str) -> str:
+    """An argparse type: a non-empty path (an empty one would silently mean the current folder)."""
+    if not text:
+        raise argparse.ArgumentTypeError("expected a path, got an empty string")
+    return text
+
+
+def _shorten(text: str, limit: int = 60) -> str:
+    """``text`` cut to ``limit`` characters, so that a pasted megabyte stays one readable line."""
+    return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"
+
+
+# --------------------------------------------------------------------------------------------
+# Output
+
+
+def _fixed(value: float, digits: int) -> str:
+    """``value`` with ``digits`` decimals; a value that rounds to zero prints as 0 without a
+    sign (-0.0 from the core, or -1e-12 from rounding, is not "-0.000")."""
+    text = f"{value:.{digits}f}"
+    return text[1:] if text.startswith("-") and float(text) == 0.0 else text
+
+
+def _clean(value: Any) -> Any:
+    """JSON-ready copy of ``value``: -0.0 becomes 0.0 and non-finite numbers null (json.dumps
+    would write NaN and Infinity, which are not JSON)."""
+    if isinstance(value, float):
+        return value + 0.0 if math.isfinite(value) else None
+    if isinstance(value, dict):
+        return {k: _clean(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_clean(v) for v in value]
+    return value
+
+
+def _print_json(doc: Any) -> None:
+    print(json.dumps(_clean(doc), allow_nan=False))
+
+
+def _one_line(text: str) -> str:
+    """``text`` on one line: messages quoting a file (a schema error, an OS message) may hold
+    line breaks, and every error is promised to be one line."""
+    return re.sub(r"\s*[\r\n]+\s*", " ", str(text)).strip()
+
+
+def _say(line: str) -> None:
+    """Print one line to stderr; a closed stderr cannot be told anything, so that is ignored."""
+    try:
+        print(_one_line(line), file=sys.stderr)
+        sys.stderr.flush()
+    except OSError:
+        pass
+
+
+# --------------------------------------------------------------------------------------------
+# Inputs
+
+
+@contextmanager
+def _reading(source: str) -> Iterator[None]:
+    """Errors that only an absurd input provokes (too big for memory, nested too deeply, a
+    number too large for any field) become one input error naming ``source``. The readers refuse
+    such files themselves; this is the backstop for any they miss, never a traceback."""
+    try:
+        yield
+    except MemoryError:
+        raise _Failure(f"{source}: too large to read (out of memory)") from None
+    except RecursionError:
+        raise _Failure(f"{source}: nested too deeply to read") from None
+    except OverflowError as exc:
+        raise _Failure(f"{source}: a number in it is out of range ({exc})") from None
+
+
+@contextmanager
+def _planning(**sources: str | None) -> Iterator[None]:
+    """Errors of the planner about one input, prefixed with how the user gave it: ``sources``
+    maps ``goals`` (for goal errors, which only know the goal's index), ``starts`` (for start
+    errors) and option names of :class:`InvalidParameterError` to a file or an option. Running
+    out of memory is an input too large for this machine, not a bug."""
+    try:
+        yield
+    except (InvalidGoalError, InvalidPointError, InvalidParameterError) as exc:
+        if isinstance(exc, InvalidGoalError):
+            source = sources.get("goals")
+        elif isinstance(exc, InvalidPointError):
+            source = sources.get("starts") if exc.role == "start" else None
+        else:
+            source = sources.get(exc.name)
+        if source is None:
+            raise
+        raise _Failure(f"{source}: {exc}") from exc
+    except MemoryError:
+        raise _Failure("out of memory while planning; try fewer goals or robots, or a smaller map") from None
 
 
 def _map_options(args: argparse.Namespace) -> dict[str, Any]:
@@ -45,62 +237,97 @@ def _map_options(args: argparse.Namespace) -> dict[str, Any]:
 
 
 def _load(args: argparse.Namespace) -> Any:
+    """The map of ``args.map``."""
     from .grid import OccupancyGrid
 
-    return OccupancyGrid.load(args.map, **_map_options(args))
+    with _reading(args.map):
+        return OccupancyGrid.load(args.map, **_map_options(args))
 
 
-def _add_goal_source(p: argparse.ArgumentParser) -> None:
-    src = p.add_mutually_exclusive_group(required=True)
-    src.add_argument("--goals", help="goal file: CSV (x,y per line), JSON, or MovingAI .scen")
-    src.add_argument("--random-goals", type=int, metavar="N", help="N random free, mutually reachable goals")
-    p.add_argument("--seed", type=int, default=0)
+def _read_points(path: str, what: str) -> Any:
+    """The cells of a goal-format file; ``what`` names it in a "not found" message."""
+    from .exceptions import MapFileNotFoundError
+    from .io.goals import load_goals
+
+    with _reading(path):
+        try:
+            return load_goals(path)
+        except MapFileNotFoundError as exc:
+            raise MapFileNotFoundError(exc.path, what) from None
 
 
-def _goals(args: argparse.Namespace, grid: Any) -> Any:
-    """The goal file, or ``--random-goals`` drawn at the clearance with the seed."""
+def _goals(args: argparse.Namespace, grid: Any) -> tuple[Any, str]:
+    """The goals (from ``--goals``, or ``--random-goals`` drawn at the clearance with the seed)
+    and how to name their source in a message."""
     from .api import random_goals
 
     if args.goals is not None:
-        return args.goals
-    return random_goals(grid, args.random_goals, clearance=args.clearance, seed=args.seed)
+        return _read_points(args.goals, "goal file"), args.goals
+    source = f"--random-goals {args.random_goals}"
+    with _planning(random_goals=source):
+        return random_goals(grid, args.random_goals, clearance=args.clearance, seed=args.seed), source
 
 
-def _add_map(p: argparse.ArgumentParser) -> None:
-    p.add_argument("map", help="map file: MovingAI .map, ROS map_server .yaml, .png/.pgm image or .npy array")
-    p.add_argument("--max-cells", type=int, help="refuse maps with more cells (default 67108864)")
-    p.add_argument("--threshold", type=float, help="plain images: grey level below which a pixel is blocked (0..1)")
-    p.add_argument("--unknown-free", action="store_true", help="ROS maps: treat unknown cells as free")
+def _output_dir(text: str) -> Path:
+    """``--out`` as a folder, checked before any work is done so that a long plan is not lost
+    for want of a place to write it. The folder is created when the plan is written."""
+    out = Path(text)
+    existing = out
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        what = "exists and is not a folder" if existing == out else f"{existing} is not a folder"
+        raise _Failure(f"--out {text}: {what}")
+    if not os.access(existing, os.W_OK | os.X_OK):
+        raise _Failure(f"--out {text}: {existing} is not writable")
+    return out
+
+
+def _os_message(exc: OSError) -> str:
+    """An OS error as "FILE: reason" (str() gives "[Errno 20] Not a directory: 'FILE'")."""
+    if exc.filename is not None and exc.strerror:
+        return f"{exc.filename}: {exc.strerror}"
+    return str(exc)
+
+
+# --------------------------------------------------------------------------------------------
+# Commands
 
 
 def _summary(plan: Any) -> str:
+    total_ms = _fixed(plan.timings_ms.get("total", 0.0), 2)
     if len(plan.robots) > 1 or plan.settings.get("starts") is not None:
         failed_robots = sorted({r.id for r in plan.robots for s in r.segments if s.status == "failed"})
         note = f", robots that could not be planned: {failed_robots}" if failed_robots else ""
         return (f"{len(plan.robots)} robots, {len(plan.goals)} goals, mode {plan.settings['mode']}: status "
-                f"{plan.status}, makespan {plan.makespan:.3f}, sum of lengths {plan.length:.3f} cells, "
-                f"{plan.count('failed')} failed segments{note}, {plan.timings_ms.get('total', 0.0):.2f} ms")
+                f"{plan.status}, makespan {_fixed(plan.makespan, 3)}, sum of lengths {_fixed(plan.length, 3)} cells, "
+                f"{plan.count('failed')} failed segments{note}, {total_ms} ms")
     n_seg = len(plan.segments)
     failed, fallback = plan.count("failed"), plan.count("fallback")
     s = plan.settings
     return (f"{len(plan.goals)} goals, order {s['order']}, planner {s['planner']}, enhance {s['enhance']}: "
-            f"status {plan.status}, length {plan.length:.3f} cells, {n_seg} segments "
-            f"({failed} failed, {fallback} fallback), {plan.timings_ms.get('total', 0.0):.2f} ms")
+            f"status {plan.status}, length {_fixed(plan.length, 3)} cells, {n_seg} segments "
+            f"({failed} failed, {fallback} fallback), {total_ms} ms")
 
 
 def cmd_plan(args: argparse.Namespace) -> int:
     from .api import plan as make_plan
 
+    out = _output_dir(args.out)
     grid = _load(args)
-    goals = _goals(args, grid)
-    result = make_plan(grid, goals, order=args.order, planner=args.planner, enhance=args.enhance,
-                       clearance=args.clearance, seed=args.seed, potential=args.potential,
-                       potential_weight=args.potential_weight, fallback=args.fallback, distance=args.distance,
-                       exact_limit=args.exact_limit, best_time_limit_ms=args.best_time_ms,
-                       exact_time_limit_ms=args.exact_time_ms, robots=args.robots, mode=args.mode, starts=args.starts,
-                       objective=args.objective, open_tours=args.open, robot_radius=args.robot_radius)
-    out = result.to_json(Path(args.out) / "plan.json")
-    print(f"{_summary(result)}\nwrote {out}")
+    goals, source = _goals(args, grid)
+    starts = None if args.starts is None else _read_points(args.starts, "starts file")
+    with _planning(goals=source, random_goals=source, starts=args.starts, robots=f"--robots {args.robots}",
+                   open_tours="--open"):
+        result = make_plan(grid, goals, order=args.order, planner=args.planner, enhance=args.enhance,
+                           clearance=args.clearance, seed=args.seed, potential=args.potential,
+                           potential_weight=args.potential_weight, fallback=args.fallback, distance=args.distance,
+                           exact_limit=args.exact_limit, best_time_limit_ms=args.best_time_ms,
+                           exact_time_limit_ms=args.exact_time_ms, robots=args.robots, mode=args.mode,
+                           starts=starts, objective=args.objective, open_tours=args.open,
+                           robot_radius=args.robot_radius)
+    written = result.to_json(out / "plan.json")
+    print(f"{_summary(result)}\nwrote {written}")
     return EXIT_OK if result.status == "ok" else EXIT_PARTIAL
 
 
@@ -113,13 +340,13 @@ def cmd_path(args: argparse.Namespace) -> int:
     found = result.status != "failed"
     if args.json:
         initial = None if result.initial_path is None else result.initial_path.tolist()
-        print(json.dumps({"status": result.status, "planner": result.planner, "message": result.message,
-                          "length": result.length if found else None, "optimal_length": result.optimal_length,
-                          "path": result.path.tolist(), "initial_path": initial}))
+        _print_json({"status": result.status, "planner": result.planner, "message": result.message,
+                     "length": result.length if found else None, "optimal_length": result.optimal_length,
+                     "path": result.path.tolist(), "initial_path": initial})
     elif found:
         note = f" ({result.message})" if result.message else ""
-        exact = "" if result.optimal_length is None else f", exact length {result.optimal_length:.5f}"
-        print(f"{result.planner}: length {result.length:.5f} cells{exact}, {len(result.path)} points{note}")
+        exact = "" if result.optimal_length is None else f", exact length {_fixed(result.optimal_length, 5)}"
+        print(f"{result.planner}: length {_fixed(result.length, 5)} cells{exact}, {len(result.path)} points{note}")
     else:
         print(f"no path from {args.start} to {args.goal}: {result.message}")
     return EXIT_OK if found else EXIT_PARTIAL
@@ -129,9 +356,12 @@ def cmd_check(args: argparse.Namespace) -> int:
     from .check import check
     from .plan import Plan
 
-    report = check(_load(args), Plan.from_json(args.plan), fleet=args.fleet)
+    grid = _load(args)
+    # Checking only reads the plan once the map is loaded, so what it trips on is the plan's.
+    with _reading(args.plan):
+        report = check(grid, Plan.from_json(args.plan), fleet=args.fleet)
     if args.json:
-        print(json.dumps(report.to_dict()))
+        _print_json(report.to_dict())
     elif report.valid:
         print(f"valid: {report.pieces_checked} straight pieces checked")
     else:
@@ -142,13 +372,15 @@ def cmd_check(args: argparse.Namespace) -> int:
 
 
 def cmd_info(args: argparse.Namespace) -> int:
-    info = _load(args).info(args.clearance)
+    grid = _load(args)
+    with _reading(args.map):
+        info = grid.info(args.clearance)
     if args.json:
-        print(json.dumps(info))
+        _print_json(info)
         return EXIT_OK
     res = "unknown" if info["resolution"] is None else f"{info['resolution']} m/cell"
     print(f"{info['source']}: {info['width']} x {info['height']} cells, {info['blocked']} blocked "
-          f"({100.0 * info['blocked'] / info['cells']:.1f}%), resolution {res}\n"
+          f"({_fixed(100.0 * info['blocked'] / info['cells'], 1)}%), resolution {res}\n"
           f"at clearance {info['clearance']}: {info['free_at_clearance']} free cells in {info['components']} "
           f"connected component(s), largest {info['largest_component']}")
     return EXIT_OK
@@ -162,24 +394,28 @@ def cmd_tsp(args: argparse.Namespace) -> int:
     from .api import order_goals, solve_tsp
     from .io.tsplib import euclidean_length, load_tsp, tsplib_length
 
-    inst = load_tsp(args.file)
+    with _reading(args.file):
+        inst = load_tsp(args.file)
     options = {"order": args.order, "seed": args.seed, "best_time_limit_ms": args.best_time_ms,
                "exact_limit": args.exact_limit}
     t = time.perf_counter()
-    if args.tsplib_rounding:
-        diff = inst.coords[:, None, :] - inst.coords[None, :, :]
-        tour = solve_tsp(np.floor(np.hypot(diff[..., 0], diff[..., 1]) + 0.5), **options)
-    else:
-        tour = order_goals(inst.coords, **options)
+    # The tour depends on nothing but the file and the options, so an absurd number met while
+    # solving (coordinates near the float range) is the file's.
+    with _reading(args.file):
+        if args.tsplib_rounding:
+            diff = inst.coords[:, None, :] - inst.coords[None, :, :]
+            tour = solve_tsp(np.floor(np.hypot(diff[..., 0], diff[..., 1]) + 0.5), **options)
+        else:
+            tour = order_goals(inst.coords, **options)
+        length = tsplib_length(inst.coords, tour) if args.tsplib_rounding else euclidean_length(inst.coords, tour)
     elapsed = (time.perf_counter() - t) * 1e3
-    length = tsplib_length(inst.coords, tour) if args.tsplib_rounding else euclidean_length(inst.coords, tour)
     doc = {"name": inst.name, "n": inst.dimension, "order": args.order, "seed": args.seed,
            "rounding": "tsplib" if args.tsplib_rounding else "none", "length": length, "time_ms": elapsed,
            "tour": [i + 1 for i in tour]}
     if not args.json:
-        print(f"{inst.name}: {inst.dimension} nodes, order {args.order}, length {length}"
-              f"{' (TSPLIB EUC_2D rounding)' if args.tsplib_rounding else ''}, {elapsed:.1f} ms")
-    print(json.dumps(doc))
+        print(f"{inst.name}: {inst.dimension} nodes, order {args.order}, length {length + 0}"
+              f"{' (TSPLIB EUC_2D rounding)' if args.tsplib_rounding else ''}, {_fixed(elapsed, 1)} ms")
+    _print_json(doc)
     return EXIT_OK
 
 
@@ -187,29 +423,67 @@ def cmd_compare(args: argparse.Namespace) -> int:
     from .compare import DEFAULT_COMBINATIONS, compare
 
     grid = _load(args)
-    goals = _goals(args, grid)
-    rows = compare(grid, goals, combinations=args.combination or DEFAULT_COMBINATIONS, seed=args.seed,
-                   clearance=args.clearance)
+    goals, source = _goals(args, grid)
+    with _planning(goals=source, random_goals=source):
+        rows = compare(grid, goals, combinations=args.combination or DEFAULT_COMBINATIONS, seed=args.seed,
+                       clearance=args.clearance)
     if args.json:
-        print(json.dumps([r.to_dict() for r in rows]))
+        _print_json([r.to_dict() for r in rows])
     else:
         print(f"{'combination':<24} {'order+distance+planner+enhance':<34} {'length':>10} {'gap':>8} "
               f"{'time ms':>9}  status")
         for r in rows:
             combo = f"{r.order}+{r.distance}+{r.planner}+{r.enhance}"
-            print(f"{r.name:<24} {combo:<34} {r.length:>10.3f} {100 * r.gap:>7.2f}% {r.time_ms:>9.2f}  {r.status}"
-                  f"{'' if r.valid else ' INVALID'}")
+            gap = f"{_fixed(100 * r.gap, 2)}%"
+            print(f"{r.name:<24} {combo:<34} {_fixed(r.length, 3):>10} {gap:>8} {_fixed(r.time_ms, 2):>9}  "
+                  f"{r.status}{'' if r.valid else ' INVALID'}")
     return EXIT_OK if all(r.valid and r.status == "ok" for r in rows) else EXIT_PARTIAL
 
 
 def cmd_demo(args: argparse.Namespace) -> int:
     from .demo import format_table, run_demo
 
-    out = Path(args.out)
+    out = _output_dir(args.out)
     rows = run_demo(out, seed=args.seed, pictures=not args.no_pictures, animate=args.animate)
     print("\n".join(format_table(rows)))
     print(f"wrote {len(rows)} plans{'' if args.no_pictures else ' and pictures'} under {out}/")
     return EXIT_OK if all(r.valid for r in rows) else EXIT_PARTIAL
+
+
+# --------------------------------------------------------------------------------------------
+# The parser
+
+
+def _add_map(p: argparse.ArgumentParser) -> None:
+    p.add_argument("map", type=_path_arg,
+                   help="map file: MovingAI .map, ROS map_server .yaml, .png/.pgm image or .npy array")
+    p.add_argument("--max-cells", type=_bounded_int("max_cells", 1, MAX_MAP_CELLS),
+                   help=f"refuse maps with more cells (default 67108864, at most {MAX_MAP_CELLS})")
+    p.add_argument("--threshold", type=_finite_float("threshold", 0.0, 1.0),
+                   help="plain images: grey level below which a pixel is blocked (0 to 1)")
+    p.add_argument("--unknown-free", action="store_true", help="ROS maps: treat unknown cells as free")
+
+
+def _add_seed(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--seed", type=_bounded_int("seed", 0, MAX_SEED), default=0,
+                   help=f"seed of every random choice, 0 to {MAX_SEED} (default 0)")
+
+
+def _add_clearance(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--clearance", type=_finite_float("clearance", 0, MAX_DISTANCE), default=0.5,
+                   help=f"cells kept from obstacles, 0 to {MAX_DISTANCE} (default 0.5)")
+
+
+def _add_goal_source(p: argparse.ArgumentParser) -> None:
+    src = p.add_mutually_exclusive_group(required=True)
+    src.add_argument("--goals", type=_path_arg, help="goal file: CSV (x,y per line), JSON, or MovingAI .scen")
+    src.add_argument("--random-goals", type=_bounded_int("random_goals", 0, MAX_COUNT), metavar="N",
+                     help=f"N random free, mutually reachable goals (at least 2, at most {MAX_COUNT})")
+    _add_seed(p)
+
+
+def _time_limit(name: str) -> Callable[[str], float]:
+    return _finite_float(name, 0, MAX_TIME_MS, positive=True)
 
 
 def _add_planner(p: argparse.ArgumentParser, *, planner: str, enhance: str, fallback: str) -> None:
@@ -218,12 +492,20 @@ def _add_planner(p: argparse.ArgumentParser, *, planner: str, enhance: str, fall
     p.add_argument("--planner", choices=PLANNERS, default=planner, help=f"segment planner (default {planner})")
     p.add_argument("--enhance", choices=ENHANCERS, default=enhance, help=f"path enhancement (default {enhance})")
     p.add_argument("--potential", choices=POTENTIALS, default="paper", help="BNM potential (default paper)")
-    p.add_argument("--potential-weight", type=float, default=0.5, help="w of the paper potential (default 0.5)")
+    p.add_argument("--potential-weight", type=_finite_float("potential_weight", 0, MAX_WEIGHT), default=0.5,
+                   help=f"w of the paper potential, 0 to {MAX_WEIGHT} (default 0.5)")
     p.add_argument("--fallback", choices=FALLBACKS, default=fallback,
                    help=f"planner for segments the BNM cannot plan (default {fallback})")
-    p.add_argument("--clearance", type=float, default=0.5, help="cells kept from obstacles (default 0.5)")
-    p.add_argument("--exact-time-ms", type=float, default=5000.0,
-                   help="time limit of one exact or taut query in ms (default 5000)")
+    _add_clearance(p)
+    p.add_argument("--exact-time-ms", type=_time_limit("exact_time_limit_ms"), default=5000.0,
+                   help=f"time limit of one exact or taut query in ms, at most {MAX_TIME_MS} (default 5000)")
+
+
+def _add_tour_limits(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--exact-limit", type=_bounded_int("exact_limit", 0, MAX_EXACT_LIMIT), default=15,
+                   help=f"most goals --order exact accepts, at most {MAX_EXACT_LIMIT} (default 15)")
+    p.add_argument("--best-time-ms", type=_time_limit("best_time_limit_ms"), default=1000.0,
+                   help=f"time budget of --order best in ms, at most {MAX_TIME_MS} (default 1000)")
 
 
 def _add_order(p: argparse.ArgumentParser) -> None:
@@ -232,30 +514,32 @@ def _add_order(p: argparse.ArgumentParser) -> None:
     p.add_argument("--order", choices=ORDERS, default="ga", help="goal ordering (default ga)")
     p.add_argument("--distance", choices=DISTANCES, default="euclidean",
                    help="what the ordering minimises (default euclidean, as in the paper)")
-    p.add_argument("--exact-limit", type=int, default=15, help="most goals --order exact accepts (default 15)")
-    p.add_argument("--best-time-ms", type=float, default=1000.0, help="time budget of --order best (default 1000)")
+    _add_tour_limits(p)
 
 
-def _build_parser() -> argparse.ArgumentParser:
-    parser = _Parser(prog="multigoal", description="Shortest collision-free multi-goal tours on occupancy grids.")
-    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-
+def _add_plan(sub: Any) -> None:
     p = sub.add_parser("plan", help="plan a closed tour through goals; writes DIR/plan.json")
     _add_map(p)
     _add_goal_source(p)
     _add_order(p)
     _add_planner(p, planner="bnm", enhance="pem", fallback="astar")
-    p.add_argument("--robots", type=int, default=1, help="number of robots (a fleet when more than 1)")
+    p.add_argument("--robots", type=_bounded_int("robots", 0, MAX_COUNT), default=1,
+                   help=f"number of robots, a fleet when more than 1 (at most {MAX_COUNT}, and no more than the "
+                        "free cells can hold)")
     p.add_argument("--mode", choices=("visit-all", "split"), default="visit-all",
                    help="fleets: every robot visits every goal (the paper), or the goals are shared out")
-    p.add_argument("--starts", help="fleets: file of start cells (same formats as --goals)")
+    p.add_argument("--starts", type=_path_arg, help="fleets: file of start cells (same formats as --goals)")
     p.add_argument("--objective", choices=("makespan", "sum"), default="makespan", help="split mode objective")
     p.add_argument("--open", action="store_true", help="split mode: routes end at their last goal")
-    p.add_argument("--robot-radius", type=float, help="robot radius in cells (default: the clearance)")
-    p.add_argument("--out", default=".", help="output folder (default: current)")
+    p.add_argument("--robot-radius", type=_finite_float("robot_radius", 0, MAX_DISTANCE, positive=True),
+                   help=f"robot radius in cells, above 0 and at most {MAX_DISTANCE} (default: the clearance, "
+                        "0.5 at clearance 0)")
+    p.add_argument("--out", type=_path_arg, default=".", help="output folder (default: current)")
     p.set_defaults(func=cmd_plan)
 
-    p = sub.add_parser("path", help="one point-to-point path")
+
+def _add_path(sub: Any) -> None:
+    p = sub.add_parser("path", help="one point-to-point path (exit 1 if there is none)")
     _add_map(p)
     p.add_argument("--from", dest="start", type=_xy, required=True, metavar="X,Y")
     p.add_argument("--to", dest="goal", type=_xy, required=True, metavar="X,Y")
@@ -263,66 +547,135 @@ def _build_parser() -> argparse.ArgumentParser:
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_path)
 
+
+def _add_check(sub: Any) -> None:
     p = sub.add_parser("check", help="validate a plan file against a map (exit 0 valid, 1 not)")
     _add_map(p)
-    p.add_argument("plan", help="plan.json")
+    p.add_argument("plan", type=_path_arg, help="plan.json")
     p.add_argument("--fleet", action="store_true",
                    help="also check the trajectories in continuous time (automatic when the plan has them)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_check)
 
+
+def _add_info(sub: Any) -> None:
     p = sub.add_parser("info", help="size, blocked cells, connected components, resolution")
     _add_map(p)
-    p.add_argument("--clearance", type=float, default=0.5)
+    _add_clearance(p)
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_info)
 
+
+def _add_tsp(sub: Any) -> None:
     p = sub.add_parser("tsp", help="solve a TSPLIB EUC_2D instance; prints length, time and the tour as JSON")
-    p.add_argument("file", help="TSPLIB .tsp file (EUC_2D)")
+    p.add_argument("file", type=_path_arg, help="TSPLIB .tsp file (EUC_2D)")
     p.add_argument("--order", choices=("best", "ga", "nearest", "exact", "given"), default="best")
     p.add_argument("--tsplib-rounding", action="store_true",
                    help="optimise and report the TSPLIB length (each edge rounded to the nearest integer)")
-    p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--best-time-ms", type=float, default=1000.0)
-    p.add_argument("--exact-limit", type=int, default=15)
+    _add_seed(p)
+    _add_tour_limits(p)
     p.add_argument("--json", action="store_true", help="print only the JSON document")
     p.set_defaults(func=cmd_tsp)
 
+
+def _add_compare(sub: Any) -> None:
     p = sub.add_parser("compare", help="one problem, several pipelines: tour length, gap to the best, time")
     _add_map(p)
     _add_goal_source(p)
-    p.add_argument("--clearance", type=float, default=0.5)
+    _add_clearance(p)
     p.add_argument("--combination", action="append", metavar="NAME|ORDER+DISTANCE+PLANNER+ENHANCE",
                    help="repeatable; presets: paper, astar, theta, taut, exact (default: all five)")
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_compare)
 
+
+def _add_demo(sub: Any) -> None:
     p = sub.add_parser("demo", help="the paper's scenarios on the bundled workspaces: plans, pictures, a table")
-    p.add_argument("--out", default="out/demo", help="output folder (default out/demo)")
-    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--out", type=_path_arg, default="out/demo", help="output folder (default out/demo)")
+    _add_seed(p)
     p.add_argument("--no-pictures", action="store_true", help="skip the pictures (no matplotlib needed)")
     p.add_argument("--animate", action="store_true", help="also write fleet.gif animations of the fleet scenarios")
     p.set_defaults(func=cmd_demo)
+
+
+def _build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="multigoal", description="Shortest collision-free multi-goal tours on occupancy grids.",
+                     epilog="exit codes: 0 ok, 1 partial plan / no path / check found problems, 2 bad input, "
+                            f"3 internal error ({TRACEBACK_ENV}=1 shows its traceback), 130 interrupted, "
+                            "141 output closed early (broken pipe); see docs/errors.md")
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    for add in (_add_plan, _add_path, _add_check, _add_info, _add_tsp, _add_compare, _add_demo):
+        add(sub)
     return parser
+
+
+# --------------------------------------------------------------------------------------------
+# Entry point
+
+
+def _silence_stdout() -> None:
+    """After a broken pipe, point stdout at the null device so that the interpreter's last
+    flush does not fail again with a second message (the SIGPIPE note of the Python docs)."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (AttributeError, OSError, ValueError):  # stdout is not a real file (captured, closed)
+        pass
+
+
+def _internal(exc: BaseException) -> int:
+    """One line for a bug (exit 3); the traceback too when asked for in the environment."""
+    if os.environ.get(TRACEBACK_ENV, "") not in ("", "0"):
+        traceback.print_exception(exc, file=sys.stderr)
+    text = str(exc) if isinstance(exc, InternalError) else f"{type(exc).__name__}: {exc}"
+    # InternalError's own message already starts "internal error in ..."; say it once.
+    text = re.sub(r"^internal error:?\s*", "", text)
+    _say(f"multigoal: internal error: {_shorten(text, 500)} (please report it; set {TRACEBACK_ENV}=1 to see "
+         "the traceback)")
+    return EXIT_INTERNAL
+
+
+def _input_error(message: str) -> int:
+    """One line for bad input (exit 2). A message quoting a whole input (a schema error that
+    shows the document) is cut: past a few lines of text it no longer helps anyone."""
+    _say(f"multigoal: error: {_shorten(message, 1000)}")
+    return EXIT_INPUT
+
+
+def _run(args: argparse.Namespace) -> int:
+    """Run the command; every exception becomes one line on stderr and an exit code."""
+    try:
+        code = int(args.func(args))
+        sys.stdout.flush()  # a reader that went away shows up here, not in the interpreter's last flush
+        return code
+    except BrokenPipeError:
+        raise
+    except InternalError as exc:
+        return _internal(exc)
+    except (_Failure, MultigoalError) as exc:
+        return _input_error(str(exc))
+    except OSError as exc:
+        return _input_error(_os_message(exc))
+    except MemoryError:
+        return _input_error("out of memory; the input is too large for this machine")
+    except Exception as exc:  # a bug: one line, not a traceback (MULTIGOAL_TRACEBACK=1 shows it)
+        return _internal(exc)
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``multigoal`` command; returns the exit code."""
     try:
-        args = _build_parser().parse_args(argv)
-    except SystemExit as exc:  # argparse: --help (0) or a usage error (2), already printed
-        return int(exc.code or 0)
-    try:
-        return int(args.func(args))
-    except InternalError as exc:
-        print(f"multigoal: internal error: {exc}", file=sys.stderr)
-        return EXIT_INTERNAL
-    except (MultigoalError, OSError) as exc:
-        print(f"multigoal: error: {exc}", file=sys.stderr)
-        return EXIT_INPUT
+        try:
+            args = _build_parser().parse_args(argv)
+        except SystemExit as exc:  # argparse: --help (0) or a usage error (2), already printed
+            return exc.code if isinstance(exc.code, int) else EXIT_OK if exc.code is None else EXIT_INPUT
+        return _run(args)
+    except BrokenPipeError:
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
     except KeyboardInterrupt:
-        print("multigoal: interrupted", file=sys.stderr)
-        return 130
+        _say("multigoal: interrupted")
+        return EXIT_INTERRUPTED
 
 
 if __name__ == "__main__":

@@ -11,15 +11,20 @@ from typing import Any
 
 __all__ = [
     "GoalFormatError",
+    "GoalLimitError",
     "InternalError",
     "InvalidGoalError",
     "InvalidParameterError",
     "InvalidPointError",
+    "LimitExceededError",
     "MapFileNotFoundError",
     "MapFormatError",
+    "MapLimitError",
     "MapSizeError",
     "MultigoalError",
+    "NonFiniteCoordinateError",
     "PlanFormatError",
+    "PlanLimitError",
 ]
 
 
@@ -44,6 +49,9 @@ class MapFormatError(MultigoalError, ValueError):
 
 class MapSizeError(MapFormatError):
     """A map is empty or larger than the allowed number of cells (``max_cells``)."""
+
+    #: The keyword option that raises the limit.
+    option = "max_cells"
 
     def __init__(self, message: str, *, width: int, height: int, limit: int | None = None, path: Any = None):
         super().__init__(message, path=path)
@@ -116,3 +124,57 @@ class PlanFormatError(MultigoalError, ValueError):
 
 class InternalError(MultigoalError, RuntimeError):
     """A bug inside multigoal (a Rust panic caught at the boundary). Please report it."""
+
+
+class LimitExceededError(MultigoalError, ValueError):
+    """An input is larger than a documented resource limit (see ``docs/limits.md``), found before
+    the input is read into memory. ``limit`` is the limit, ``option`` the keyword argument that
+    raises it, ``what`` what is counted (``"bytes"``, ``"goals"``, ``"nesting depth"``, ...),
+    ``value`` what the input has or declares (``None`` where counting stopped at the limit)."""
+
+    def __init__(self, message: str, *, path: Any = None, limit: int | None = None, option: str | None = None,
+                 what: str | None = None, value: int | None = None):
+        # Also reached through the format errors' __init__ (cooperative super()), with the text only.
+        super().__init__(f"{path}: {message}" if path is not None else message)
+        self.path = path
+        self.limit = limit
+        self.option = option
+        self.what = what
+        self.value = value
+
+
+class MapLimitError(MapFormatError, LimitExceededError):
+    """A map file (or a ROS map's YAML file) exceeds a resource limit other than ``max_cells``."""
+
+    def __init__(self, message: str, *, path: Any = None, limit: int, option: str | None, what: str,
+                 value: int | None = None, line: int | None = None, field: str | None = None):
+        super().__init__(message, path=path, line=line, field=field)
+        self.limit, self.option, self.what, self.value = limit, option, what, value
+
+
+class GoalLimitError(GoalFormatError, LimitExceededError):
+    """A goal file or a TSPLIB file exceeds a resource limit (bytes, goals, nodes, nesting depth)."""
+
+    def __init__(self, message: str, *, path: Any = None, limit: int, option: str | None, what: str,
+                 value: int | None = None, line: int | None = None):
+        super().__init__(message, path=path, line=line)
+        self.limit, self.option, self.what, self.value = limit, option, what, value
+
+
+class PlanLimitError(PlanFormatError, LimitExceededError):
+    """A plan file exceeds a resource limit (bytes, nesting depth)."""
+
+    def __init__(self, message: str, *, path: Any = None, limit: int, option: str | None, what: str,
+                 value: int | None = None):
+        super().__init__(message, path=path)
+        self.limit, self.option, self.what, self.value = limit, option, what, value
+
+
+class NonFiniteCoordinateError(GoalFormatError, InvalidGoalError):
+    """A goal coordinate in a file is NaN or infinite. Both a :class:`GoalFormatError` (``path``,
+    ``line``) and an :class:`InvalidGoalError` (``index``, ``goal``, ``reason="not_integer"``)."""
+
+    def __init__(self, message: str, *, path: Any = None, line: int | None = None, index: int | None = None,
+                 goal: tuple[float, float] | None = None):
+        super().__init__(message, path=path, line=line)
+        self.index, self.goal, self.reason, self.other = index, goal, "not_integer", None

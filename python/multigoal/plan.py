@@ -5,6 +5,11 @@ segments (one per goal-to-goal leg). Coordinates are in cells (x = column, y = r
 robot starts at the first goal of its tour and its last segment returns there. A failed
 segment stays in the plan with status ``failed``, a message and an empty path; ``length``
 counts only the segments that have a path.
+
+Plan files are read within limits (``docs/limits.md``): at most ``max_bytes`` (256 MiB) and
+nested at most ``max_depth`` (64) arrays/objects deep, checked before parsing
+(:class:`~multigoal.exceptions.PlanLimitError`). Their structure is validated in linear time
+by :mod:`multigoal.schema.plan1`, which follows the shipped JSON Schema.
 """
 
 from __future__ import annotations
@@ -18,12 +23,16 @@ from typing import Any
 
 import numpy as np
 
-from .exceptions import MapFileNotFoundError, PlanFormatError
+from .exceptions import MapFileNotFoundError, PlanFormatError, PlanLimitError
+from .io._files import check_positive_limit, read_limited
+from .io._json import load_json
+from .io.limits import DEFAULT_LIMITS
+from .schema.plan1 import PLAN_SCHEMA, first_problem
 
-__all__ = ["PLAN_SCHEMA", "MapInfo", "Plan", "RobotPlan", "Segment", "plan_schema"]
+__all__ = ["PLAN_SCHEMA", "MapInfo", "Plan", "RobotPlan", "Segment", "plan_schema", "validate_plan_dict"]
 
-#: The schema identifier written into every plan file.
-PLAN_SCHEMA = "multigoal/plan@1"
+#: Largest goal coordinate a plan may hold: floats are exact integers up to 2^53.
+_MAX_CELL = 2**53
 
 
 def plan_schema() -> dict[str, Any]:
@@ -78,7 +87,8 @@ class Segment:
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> Segment:
         initial = d.get("initial_path")
-        return cls(from_=tuple(map(float, d["from"])), to=tuple(map(float, d["to"])), to_goal=d["to_goal"],
+        to_goal = None if d["to_goal"] is None else int(d["to_goal"])
+        return cls(from_=tuple(map(float, d["from"])), to=tuple(map(float, d["to"])), to_goal=to_goal,
                    planner=d["planner"], status=d["status"], path=_points(d["path"]), length=float(d["length"]),
                    message=d.get("message", "") or "", initial_path=None if initial is None else _points(initial),
                    optimal_length=d.get("optimal_length"))
@@ -194,36 +204,44 @@ class Plan:
         goals = np.asarray(d["goals"], dtype=np.float64).reshape(-1, 2)
         if not np.all(goals == np.round(goals)):
             raise PlanFormatError("goals must be cells (integer coordinates)", path=source)
+        if goals.size and np.abs(goals).max() > _MAX_CELL:  # the int64 cast below would overflow
+            raise PlanFormatError(f"goals must be cells: a coordinate is beyond +-2^53 ({_MAX_CELL})", path=source)
         return cls(map=info, settings=dict(d["settings"]), goals=goals.astype(np.int64), status=d["status"],
                    length=float(d["length"]), robots=[RobotPlan.from_dict(r) for r in d["robots"]],
                    timings_ms=dict(d["timings_ms"]))
 
     @classmethod
-    def from_json(cls, path: str | PathLike[str]) -> Plan:
+    def from_json(cls, path: str | PathLike[str], *, max_bytes: int = DEFAULT_LIMITS.plan_bytes,
+                  max_depth: int = DEFAULT_LIMITS.plan_json_depth) -> Plan:
         """Read and validate a plan file.
 
+        :param max_bytes: refuse files larger than this many bytes.
+        :param max_depth: refuse JSON nested deeper than this many arrays/objects.
         :raises MapFileNotFoundError: if the file does not exist.
         :raises PlanFormatError: if it is not JSON or breaks the schema.
+        :raises PlanLimitError: if it exceeds ``max_bytes`` or ``max_depth``.
         """
+        max_bytes = check_positive_limit(max_bytes, "max_bytes")
+        max_depth = check_positive_limit(max_depth, "max_depth")
         p = Path(path)
         if not p.is_file():
             raise MapFileNotFoundError(p, "plan file")
-        try:
-            data = json.loads(p.read_text(encoding="utf-8"))
-        except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-            raise PlanFormatError(f"not valid JSON ({exc})", path=p) from None
-        return cls.from_dict(data, source=p)
+        data = read_limited(p, max_bytes, PlanLimitError)
+        return cls.from_dict(load_json(data, p, max_depth=max_depth, error=_plan_format_error,
+                                       limit_error=PlanLimitError), source=p)
+
+
+def _plan_format_error(message: str, *, path: Any = None, line: int | None = None) -> PlanFormatError:
+    """A :class:`PlanFormatError` with the line (if known) in its message."""
+    return PlanFormatError(f"line {line}: {message}" if line is not None else message, path=path)
 
 
 def validate_plan_dict(data: Any, source: Any = None) -> None:
-    """Validate plan data against ``multigoal/plan@1``.
+    """Validate plan data against ``multigoal/plan@1``, in time linear in its size.
 
     :raises PlanFormatError: with the JSON path of the first violation.
     """
-    import jsonschema
-
-    validator = jsonschema.Draft202012Validator(plan_schema())
-    error = jsonschema.exceptions.best_match(validator.iter_errors(data))
-    if error is not None:
-        where = "/".join(str(p) for p in error.absolute_path) or "(top level)"
-        raise PlanFormatError(f"does not follow {PLAN_SCHEMA} at {where}: {error.message}", path=source)
+    problem = first_problem(data)
+    if problem is not None:
+        where, message = problem
+        raise PlanFormatError(f"does not follow {PLAN_SCHEMA} at {where}: {message}", path=source)

@@ -1,0 +1,6 @@
+"""Fuzz target: NumPy .npy map. Run through ``fuzz/run.py`` (``make fuzz``)."""
+
+from _harness import main
+
+if __name__ == "__main__":
+    main("npy")

@@ -1,0 +1,6 @@
+"""Fuzz target: TSPLIB .tsp. Run through ``fuzz/run.py`` (``make fuzz``)."""
+
+from _harness import main
+
+if __name__ == "__main__":
+    main("tsplib")
