@@ -5,7 +5,9 @@ only :class:`multigoal.MultigoalError` may escape. ``make fuzz`` does the covera
 
 from __future__ import annotations
 
+import os
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -28,9 +30,10 @@ def _replay(name: str, inputs: list[tuple[str, bytes]]) -> None:
         try:
             targets.run_input(target, data)
         except Exception as exc:  # noqa: BLE001 -- anything but MultigoalError is a crash
-            crash = Path.cwd() / f"fuzz-crash-{name}-{label}{target.suffix}"
-            crash.write_bytes(data)
-            pytest.fail(f"{target.what}: {type(exc).__name__}: {exc} on input {label} (saved as {crash.name})")
+            fd, crash = tempfile.mkstemp(prefix=f"fuzz-crash-{name}-{label}-", suffix=target.suffix)
+            os.write(fd, data)
+            os.close(fd)
+            pytest.fail(f"{target.what}: {type(exc).__name__}: {exc} on input {label} (saved as {crash})")
 
 
 @pytest.mark.parametrize("name", sorted(targets.TARGETS))

@@ -212,3 +212,10 @@ def test_paths_bent_at_the_smallest_clearance_check_as_free(planner, enhance):
 
 def _blocked(rows):
     return np.array([[c == "@" for c in r] for r in rows])
+
+
+def test_bool_maps_with_bytes_other_than_one_are_read_as_blocked():
+    raw = np.frombuffer(bytes([2] + [0] * 11), dtype=bool).reshape(3, 4)
+    grid = OccupancyGrid(raw)
+    assert grid.blocked.view(np.uint8)[0, 0] == 1 and grid.blocked_count == 1
+    assert not grid.free_cells(0.0)[0, 0]

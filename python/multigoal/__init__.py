@@ -8,8 +8,9 @@ from .api import (DISTANCES, ENHANCERS, FALLBACKS, GA_DEFAULTS, ORDERS, PLANNERS
                   order_goals, plan, random_goals, solve_tsp)
 from .check import CheckProblem, CheckReport, check, check_fleet
 from .compare import CompareRow, compare
-from .exceptions import (GoalFormatError, InternalError, InvalidGoalError, InvalidParameterError, InvalidPointError,
-                         MapFileNotFoundError, MapFormatError, MapSizeError, MultigoalError, PlanFormatError)
+from .exceptions import (GoalFormatError, GoalLimitError, InternalError, InvalidGoalError, InvalidParameterError,
+                         InvalidPointError, LimitExceededError, MapFileNotFoundError, MapFormatError, MapLimitError,
+                         MapSizeError, MultigoalError, NonFiniteCoordinateError, PlanFormatError, PlanLimitError)
 from .grid import DEFAULT_MAX_CELLS, OccupancyGrid
 from .plan import MapInfo, Plan, RobotPlan, Segment
 
@@ -17,8 +18,9 @@ __version__ = "0.1.0"
 
 __all__ = [
     "DEFAULT_MAX_CELLS", "DISTANCES", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "ORDERS", "PLANNERS", "POTENTIALS",
-    "CheckProblem", "CheckReport", "CompareRow", "GoalFormatError", "InternalError", "InvalidGoalError", "InvalidParameterError",
-    "InvalidPointError", "MapFileNotFoundError", "MapFormatError", "MapSizeError", "MapInfo", "MultigoalError",
-    "OccupancyGrid", "PathResult", "Plan", "PlanFormatError", "RobotPlan", "Segment",
+    "CheckProblem", "CheckReport", "CompareRow", "GoalFormatError", "GoalLimitError", "InternalError", "InvalidGoalError",
+    "InvalidParameterError", "InvalidPointError", "LimitExceededError", "MapFileNotFoundError", "MapFormatError",
+    "MapLimitError", "MapSizeError", "MapInfo", "MultigoalError", "NonFiniteCoordinateError", "OccupancyGrid",
+    "PathResult", "Plan", "PlanFormatError", "PlanLimitError", "RobotPlan", "Segment",
     "check", "check_fleet", "compare", "find_path", "order_goals", "plan", "random_goals", "solve_tsp",
 ]

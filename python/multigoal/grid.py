@@ -46,6 +46,10 @@ class OccupancyGrid:
             if not (np.issubdtype(array.dtype, np.number)):
                 raise MapFormatError(f"expected a numeric or bool array, got dtype {array.dtype}", path=source)
             array = array != 0
+        else:
+            # a bool array may hold bytes other than 0 and 1 (np.frombuffer, views); the core
+            # reads them as Rust bools, which must be exactly 0 or 1
+            array = np.ascontiguousarray(array).view(np.uint8) != 0
         if resolution is not None and not (np.isfinite(resolution) and resolution > 0):
             raise InvalidParameterError(f"resolution must be a positive number of metres per cell, got {resolution}",
                                         name="resolution", value=resolution)
