@@ -247,24 +247,21 @@ class PathResult:
 
 
 def _cell(name: str, value: Any) -> tuple[int, int]:
+    from .io._files import describe
+
     try:
         arr = np.asarray(value, dtype=np.float64).reshape(-1)
     except (TypeError, ValueError, OverflowError):
         arr = np.zeros(0)
     if arr.size != 2 or not np.all(np.isfinite(arr)) or not np.all(arr == np.round(arr)):
-        raise InvalidParameterError(f"{name} must be a cell x,y with integer coordinates, got {_shown(value)}",
+        raise InvalidParameterError(f"{name} must be a cell x,y with integer coordinates, got {describe(value)}",
                                     name=name, value=value)
     if not np.all(np.abs(arr) < 2.0**62):
         # beyond every map; refused here so that the conversion to a machine integer cannot overflow
-        raise InvalidParameterError(f"{name} {_shown(value)} is off every map (coordinates beyond 2**62)",
+        raise InvalidParameterError(f"{name} {describe(value)} is off every map (coordinates beyond 2**62)",
                                     name=name, value=value)
     return int(arr[0]), int(arr[1])
 
-
-def _shown(value: Any, limit: int = 60) -> str:
-    """``repr(value)``, cut to ``limit`` characters so that no huge input floods a message."""
-    text = repr(value)
-    return text if len(text) <= limit else f"{text[:limit]}... ({len(text)} characters)"
 
 
 def find_path(grid: OccupancyGrid | str | PathLike[str], start: Any, goal: Any, *, planner: str = "astar",
