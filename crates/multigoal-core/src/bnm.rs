@@ -132,7 +132,11 @@ impl Run<'_> {
             let h = (self.desired_heading(hit) as i64 - 2 * s).rem_euclid(8) as usize;
             self.follow_step(hit, h, s).map_or(f64::INFINITY, |k| self.pot(self.neighbour(hit, k)))
         };
-        if first(-1) < first(1) { [-1, 1] } else { [1, -1] }
+        if first(-1) < first(1) {
+            [-1, 1]
+        } else {
+            [1, -1]
+        }
     }
 }
 
@@ -157,7 +161,8 @@ impl Bnm {
         }
         let potential = Potential::new(kind, start.centre(), goal.centre());
         let steps = 32 * grid.cell_count() + 1024;
-        let mut run = Run { model, potential, visited: &mut self.visited, generation: self.generation, steps_left: steps };
+        let mut run =
+            Run { model, potential, visited: &mut self.visited, generation: self.generation, steps_left: steps };
         let (s, t) = (grid.index(start), grid.index(goal));
         let mut path = vec![s];
         run.visited[s] = run.generation;
@@ -207,7 +212,12 @@ mod tests {
     fn run(rows: &[&str], a: (i64, i64), b: (i64, i64)) -> (BnmPath, CollisionModel) {
         let grid = Arc::new(OccupancyGrid::from_rows(rows).unwrap());
         let model = CollisionModel::new(grid.clone(), 0.5).unwrap();
-        let path = Bnm::new(grid.cell_count()).find_path(&model, Cell::new(a.0, a.1), Cell::new(b.0, b.1), PotentialKind::DEFAULT);
+        let path = Bnm::new(grid.cell_count()).find_path(
+            &model,
+            Cell::new(a.0, a.1),
+            Cell::new(b.0, b.1),
+            PotentialKind::DEFAULT,
+        );
         (path, model)
     }
 
@@ -238,14 +248,7 @@ mod tests {
 
     #[test]
     fn escapes_a_cup() {
-        let rows = [
-            "............",
-            "...@@@@@@...",
-            "........@...",
-            "........@...",
-            "...@@@@@@...",
-            "............",
-        ];
+        let rows = ["............", "...@@@@@@...", "........@...", "........@...", "...@@@@@@...", "............"];
         let (p, m) = run(&rows, (5, 2), (11, 3));
         assert_eq!(p.status, BnmStatus::Reached, "{:?}", p.status);
         assert_valid(&p, &m);

@@ -15,7 +15,10 @@ use std::sync::Arc;
 use rayon::prelude::*;
 
 use crate::error::{PlanError, Result};
-use crate::geometry::{clearance_floor, point_segment_distance, point_square_distance, segment_enters_square, segment_square_distance, EPS, MIN_CLEARANCE};
+use crate::geometry::{
+    clearance_floor, point_segment_distance, point_square_distance, segment_enters_square, segment_square_distance,
+    EPS, MIN_CLEARANCE,
+};
 use crate::grid::{Cell, OccupancyGrid, Point};
 
 /// The eight moves of the 8-connected grid, counter-clockwise from +x (in image axes,
@@ -48,12 +51,15 @@ impl CollisionModel {
         if clearance > 0.0 && clearance < MIN_CLEARANCE {
             return Err(PlanError::InvalidParameter {
                 name: "clearance",
-                message: format!("{clearance:?} (a positive clearance must be at least {MIN_CLEARANCE:?} cells; 0 allows touching)"),
+                message: format!(
+                    "{clearance:?} (a positive clearance must be at least {MIN_CLEARANCE:?} cells; 0 allows touching)"
+                ),
             });
         }
         let cells = grid.cell_count();
         let mut model = Self { grid, clearance, cell_free: Vec::new(), moves: Vec::new() };
-        model.cell_free = (0..cells).into_par_iter().map(|i| model.is_free_point(model.grid.cell(i).centre())).collect();
+        model.cell_free =
+            (0..cells).into_par_iter().map(|i| model.is_free_point(model.grid.cell(i).centre())).collect();
         model.moves = (0..cells).into_par_iter().map(|i| model.move_mask(i)).collect();
         Ok(model)
     }
@@ -134,7 +140,9 @@ impl CollisionModel {
             if free && self.grid.is_blocked(x, y) {
                 let centre = Point::new(x as f64, y as f64);
                 free = if c == 0.0 {
-                    !segment_enters_square(a, b, centre) && !self.touches_pinch(a, b, x, y) && !self.runs_inside_wall(a, b, x, y)
+                    !segment_enters_square(a, b, centre)
+                        && !self.touches_pinch(a, b, x, y)
+                        && !self.runs_inside_wall(a, b, x, y)
                 } else {
                     segment_square_distance(a, b, centre) >= clearance_floor(c)
                 };
@@ -160,7 +168,11 @@ impl CollisionModel {
                 continue;
             }
             // the shared edge: on the line `along` = `line`, spanning `centre` +- 0.5 across it
-            let (line, ends, centre) = if dx != 0 { (xf + 0.5 * dx as f64, (a.x, b.x, a.y, b.y), yf) } else { (yf + 0.5 * dy as f64, (a.y, b.y, a.x, b.x), xf) };
+            let (line, ends, centre) = if dx != 0 {
+                (xf + 0.5 * dx as f64, (a.x, b.x, a.y, b.y), yf)
+            } else {
+                (yf + 0.5 * dy as f64, (a.y, b.y, a.x, b.x), xf)
+            };
             let (p0, p1, q0, q1) = ends;
             let on_line = (p0 - line).abs() < EPS && (p1 - line).abs() < EPS;
             let overlap = q0.max(q1).min(centre + 0.5) - q0.min(q1).max(centre - 0.5);
@@ -257,7 +269,9 @@ mod tests {
             }
             let centre = cell.centre();
             let hit = if c == 0.0 {
-                segment_enters_square(a, b, centre) || model.touches_pinch(a, b, cell.x, cell.y) || model.runs_inside_wall(a, b, cell.x, cell.y)
+                segment_enters_square(a, b, centre)
+                    || model.touches_pinch(a, b, cell.x, cell.y)
+                    || model.runs_inside_wall(a, b, cell.x, cell.y)
             } else {
                 segment_square_distance(a, b, centre) < clearance_floor(c)
             };
@@ -272,7 +286,12 @@ mod tests {
         (2usize..12, 2usize..12).prop_flat_map(|(w, h)| {
             (
                 proptest::collection::vec(proptest::bool::weighted(0.25), w * h),
-                prop_oneof![Just(0.0), Just(MIN_CLEARANCE), Just(0.5), (0.0f64..1.6).prop_map(|c| if c < MIN_CLEARANCE { 0.0 } else { c })],
+                prop_oneof![
+                    Just(0.0),
+                    Just(MIN_CLEARANCE),
+                    Just(0.5),
+                    (0.0f64..1.6).prop_map(|c| if c < MIN_CLEARANCE { 0.0 } else { c })
+                ],
                 (-1.0f64..w as f64, -1.0f64..h as f64, -1.0f64..w as f64, -1.0f64..h as f64),
             )
                 .prop_map(move |(cells, c, (ax, ay, bx, by))| {
@@ -329,7 +348,8 @@ mod tests {
     /// A positive clearance never admits the interior of an obstacle, however small.
     #[test]
     fn the_smallest_clearance_keeps_walls_closed() {
-        let grid = Arc::new(OccupancyGrid::from_rows(&["...@...", "...@...", "...@...", "...@...", "...@..."]).unwrap());
+        let grid =
+            Arc::new(OccupancyGrid::from_rows(&["...@...", "...@...", "...@...", "...@...", "...@..."]).unwrap());
         let model = CollisionModel::new(grid, MIN_CLEARANCE).unwrap();
         assert!(!model.is_free_segment(Point::new(0.0, 2.0), Point::new(6.0, 2.0)));
         assert!(!model.is_free_cell(Cell::new(3, 2)));

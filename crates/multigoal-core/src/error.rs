@@ -39,10 +39,9 @@ impl std::fmt::Display for PointProblem {
                 write!(f, "is off the map (valid x 0..{}, y 0..{})", width - 1, height - 1)
             }
             Self::InObstacle => write!(f, "is inside an obstacle"),
-            Self::TooClose { clearance } => write!(
-                f,
-                "is closer than the clearance {clearance:?} to an obstacle or the map border"
-            ),
+            Self::TooClose { clearance } => {
+                write!(f, "is closer than the clearance {clearance:?} to an obstacle or the map border")
+            }
             Self::Duplicate { first } => write!(f, "duplicates goal {first}"),
             Self::Unreachable { from } => {
                 let list: Vec<String> = from.iter().take(8).map(ToString::to_string).collect();

@@ -114,7 +114,8 @@ pub fn random_goals(model: &CollisionModel, count: usize, seed: u64) -> Result<V
         return Err(PlanError::NotEnoughFreeCells { what: "goals", requested: count, available });
     }
     let Some(largest) = largest else { return Ok(vec![]) };
-    let mut cells: Vec<usize> = (0..label.len()).filter(|&i| label[i] != NOT_FREE && label[i] as usize == largest).collect();
+    let mut cells: Vec<usize> =
+        (0..label.len()).filter(|&i| label[i] != NOT_FREE && label[i] as usize == largest).collect();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     for i in 0..count {
         let j = rng.random_range(i..cells.len());
@@ -137,8 +138,11 @@ mod tests {
         let side = 150;
         let g = OccupancyGrid::new(side, side, vec![false; side * side], side * side).unwrap();
         let m = CollisionModel::new(std::sync::Arc::new(g), 0.5).unwrap();
-        let goals: Vec<Cell> = (0..side * side).map(|i| Cell::new((i % side) as i64, (i / side) as i64)).take(MAX_GOALS + 1).collect();
-        assert!(matches!(validate_goals(&m, &goals, 2), Err(PlanError::TooManyGoals { count, limit: MAX_GOALS }) if count == MAX_GOALS + 1));
+        let goals: Vec<Cell> =
+            (0..side * side).map(|i| Cell::new((i % side) as i64, (i / side) as i64)).take(MAX_GOALS + 1).collect();
+        assert!(
+            matches!(validate_goals(&m, &goals, 2), Err(PlanError::TooManyGoals { count, limit: MAX_GOALS }) if count == MAX_GOALS + 1)
+        );
         assert!(validate_goals(&m, &goals[..MAX_GOALS], 2).is_ok());
     }
 
@@ -146,14 +150,18 @@ mod tests {
     #[test]
     fn unreachable_goals_among_many_components() {
         // every other column blocked: 50 one-cell-wide corridors
-        let rows: Vec<String> = (0..5).map(|_| (0..100).map(|x| if x % 2 == 0 { '.' } else { '@' }).collect()).collect();
+        let rows: Vec<String> =
+            (0..5).map(|_| (0..100).map(|x| if x % 2 == 0 { '.' } else { '@' }).collect()).collect();
         let rows: Vec<&str> = rows.iter().map(String::as_str).collect();
         let g = OccupancyGrid::from_rows(&rows).unwrap();
         let m = CollisionModel::new(std::sync::Arc::new(g), 0.0).unwrap();
         let mut goals: Vec<Cell> = (0..50).map(|k| Cell::new(2 * k, 0)).collect();
         goals.extend([Cell::new(98, 1), Cell::new(98, 2)]);
         let err = validate_goals(&m, &goals, 2).unwrap_err();
-        assert!(matches!(err, PlanError::InvalidGoal { index: 0, problem: PointProblem::Unreachable { ref from }, .. } if from == &vec![49, 50, 51]), "{err}");
+        assert!(
+            matches!(err, PlanError::InvalidGoal { index: 0, problem: PointProblem::Unreachable { ref from }, .. } if from == &vec![49, 50, 51]),
+            "{err}"
+        );
     }
 
     #[test]
@@ -162,13 +170,32 @@ mod tests {
         let m = CollisionModel::new(std::sync::Arc::new(g.clone()), 0.5).unwrap();
         let err = |goals: &[Cell]| validate_goals(&m, goals, 2).unwrap_err();
         assert_eq!(err(&[Cell::new(0, 0)]), PlanError::TooFewGoals { count: 1, needed: 2 });
-        assert!(matches!(err(&[Cell::new(0, 0), Cell::new(7, 0)]), PlanError::InvalidGoal { index: 1, problem: PointProblem::OffMap { .. }, .. }));
-        assert!(matches!(err(&[Cell::new(0, 0), Cell::new(3, 1)]), PlanError::InvalidGoal { index: 1, problem: PointProblem::InObstacle, .. }));
-        assert!(matches!(err(&[Cell::new(0, 0), Cell::new(1, 1), Cell::new(0, 0)]), PlanError::InvalidGoal { index: 2, problem: PointProblem::Duplicate { first: 0 }, .. }));
+        assert!(matches!(
+            err(&[Cell::new(0, 0), Cell::new(7, 0)]),
+            PlanError::InvalidGoal { index: 1, problem: PointProblem::OffMap { .. }, .. }
+        ));
+        assert!(matches!(
+            err(&[Cell::new(0, 0), Cell::new(3, 1)]),
+            PlanError::InvalidGoal { index: 1, problem: PointProblem::InObstacle, .. }
+        ));
+        assert!(matches!(
+            err(&[Cell::new(0, 0), Cell::new(1, 1), Cell::new(0, 0)]),
+            PlanError::InvalidGoal { index: 2, problem: PointProblem::Duplicate { first: 0 }, .. }
+        ));
         let unreachable = err(&[Cell::new(0, 0), Cell::new(1, 1), Cell::new(5, 1)]);
-        assert_eq!(unreachable, PlanError::InvalidGoal { index: 2, cell: Cell::new(5, 1), problem: PointProblem::Unreachable { from: vec![0, 1] } });
+        assert_eq!(
+            unreachable,
+            PlanError::InvalidGoal {
+                index: 2,
+                cell: Cell::new(5, 1),
+                problem: PointProblem::Unreachable { from: vec![0, 1] }
+            }
+        );
         let wide = CollisionModel::new(std::sync::Arc::new(g.clone()), 1.0).unwrap();
-        assert!(matches!(validate_goals(&wide, &[Cell::new(1, 1), Cell::new(2, 1)], 2), Err(PlanError::InvalidGoal { index: 1, problem: PointProblem::TooClose { .. }, .. })));
+        assert!(matches!(
+            validate_goals(&wide, &[Cell::new(1, 1), Cell::new(2, 1)], 2),
+            Err(PlanError::InvalidGoal { index: 1, problem: PointProblem::TooClose { .. }, .. })
+        ));
     }
 
     #[test]
@@ -180,6 +207,9 @@ mod tests {
         assert_ne!(a, random_goals(&m, 10, 8).unwrap());
         assert!(validate_goals(&m, &a, 2).is_ok());
         assert!(a.iter().all(|c| c.x > 2));
-        assert_eq!(random_goals(&m, 19, 0).unwrap_err(), PlanError::NotEnoughFreeCells { what: "goals", requested: 19, available: 18 });
+        assert_eq!(
+            random_goals(&m, 19, 0).unwrap_err(),
+            PlanError::NotEnoughFreeCells { what: "goals", requested: 19, available: 18 }
+        );
     }
 }

@@ -159,9 +159,7 @@ pub fn check_size(width: usize, height: usize, max_cells: usize) -> Result<()> {
         return Err(PlanError::EmptyMap { width, height });
     }
     match width.checked_mul(height) {
-        Some(n) if n <= max_cells && i32::try_from(width).is_ok() && i32::try_from(height).is_ok() => {
-            Ok(())
-        }
+        Some(n) if n <= max_cells && i32::try_from(width).is_ok() && i32::try_from(height).is_ok() => Ok(()),
         _ => Err(PlanError::MapTooLarge { width, height, limit: max_cells }),
     }
 }

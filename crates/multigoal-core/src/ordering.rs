@@ -11,7 +11,10 @@ use crate::tour::local_search::{improve_tour, LocalSearchSettings};
 use crate::tour::nearest::nearest_neighbour;
 
 fn unknown(name: &'static str, value: &str, choices: &[&str]) -> PlanError {
-    PlanError::InvalidParameter { name, message: format!("unknown value {value:?} (choose from {})", choices.join(", ")) }
+    PlanError::InvalidParameter {
+        name,
+        message: format!("unknown value {value:?} (choose from {})", choices.join(", ")),
+    }
 }
 
 /// How the visiting order of the goals is chosen.

@@ -6,17 +6,20 @@ use crate::collision::CollisionModel;
 use crate::error::{PlanError, Result};
 use crate::goals::validate_goals;
 use crate::grid::{total, Cell};
+use crate::ordering::{distance_matrix, order_matrix, Distance, Order};
 use crate::potential::PotentialKind;
 use crate::search::exact::ExactSettings;
 use crate::segment::SegmentPlanners;
 use crate::solution::{PlanStatus, RobotPlan, Timings, TourPlan};
-use crate::ordering::{distance_matrix, order_matrix, Distance, Order};
 use crate::tour::ga::GaSettings;
 use crate::tour::held_karp::DEFAULT_EXACT_LIMIT;
 use crate::tour::local_search::LocalSearchSettings;
 
 fn unknown(name: &'static str, value: &str, choices: &[&str]) -> PlanError {
-    PlanError::InvalidParameter { name, message: format!("unknown value {value:?} (choose from {})", choices.join(", ")) }
+    PlanError::InvalidParameter {
+        name,
+        message: format!("unknown value {value:?} (choose from {})", choices.join(", ")),
+    }
 }
 
 /// Which point-to-point planner connects consecutive goals.
@@ -92,7 +95,10 @@ impl Enhance {
 /// finite.
 pub fn parse_potential(name: &str, weight: f64) -> Result<PotentialKind> {
     if !weight.is_finite() || weight < 0.0 {
-        return Err(PlanError::InvalidParameter { name: "potential_weight", message: format!("{weight} (must be finite and >= 0)") });
+        return Err(PlanError::InvalidParameter {
+            name: "potential_weight",
+            message: format!("{weight} (must be finite and >= 0)"),
+        });
     }
     match name {
         "paper" => Ok(PotentialKind::Paper { weight }),

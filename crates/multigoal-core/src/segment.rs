@@ -56,12 +56,20 @@ impl<'m> SegmentPlanners<'m> {
         match planner {
             Planner::AStar => {
                 let found = self.astar.get_or_insert_with(|| AStar::new(cells)).find_path(self.model, a, b);
-                if found.status == SearchStatus::Found { Ok(cells_to_raw(&found.cells)) } else { Err("astar found no path".to_string()) }
+                if found.status == SearchStatus::Found {
+                    Ok(cells_to_raw(&found.cells))
+                } else {
+                    Err("astar found no path".to_string())
+                }
             }
             Planner::Bnm => self.bnm(settings.potential, a, b),
             Planner::Theta => {
                 let found = theta_star(self.model, a, b);
-                if found.status == SearchStatus::Found { Ok(RawPath { points: found.points, exact_length: None }) } else { Err("theta found no path".to_string()) }
+                if found.status == SearchStatus::Found {
+                    Ok(RawPath { points: found.points, exact_length: None })
+                } else {
+                    Err("theta found no path".to_string())
+                }
             }
             Planner::Exact => {
                 let corners = self.corners.get_or_insert_with(|| convex_corners(self.model.grid()));
@@ -69,7 +77,9 @@ impl<'m> SegmentPlanners<'m> {
                 match found.status {
                     ExactStatus::Found => Ok(RawPath { points: found.points, exact_length: Some(found.length) }),
                     ExactStatus::NoPath => Err("exact found no path".to_string()),
-                    ExactStatus::Timeout => Err(format!("exact hit its time limit of {} ms", settings.exact.time_limit_ms)),
+                    ExactStatus::Timeout => {
+                        Err(format!("exact hit its time limit of {} ms", settings.exact.time_limit_ms))
+                    }
                 }
             }
         }
@@ -85,7 +95,14 @@ impl<'m> SegmentPlanners<'m> {
     }
 
     /// Plans and enhances the segment from goal `from` to goal `to`.
-    pub fn segment(&mut self, settings: &TourSettings, goals: &[Cell], from: usize, to: usize, timings: &mut Timings) -> Segment {
+    pub fn segment(
+        &mut self,
+        settings: &TourSettings,
+        goals: &[Cell],
+        from: usize,
+        to: usize,
+        timings: &mut Timings,
+    ) -> Segment {
         let (a, b) = (goals[from], goals[to]);
         let t = Instant::now();
         let mut planner = settings.planner;
@@ -120,7 +137,10 @@ impl<'m> SegmentPlanners<'m> {
             Err(why) => {
                 segment.status = SegmentStatus::Failed;
                 let earlier = if segment.message.is_empty() { String::new() } else { format!("{}; ", segment.message) };
-                segment.message = format!("{earlier}{why} (from goal {from} at ({}, {}) to goal {to} at ({}, {}))", a.x, a.y, b.x, b.y);
+                segment.message = format!(
+                    "{earlier}{why} (from goal {from} at ({}, {}) to goal {to} at ({}, {}))",
+                    a.x, a.y, b.x, b.y
+                );
             }
         }
         segment

@@ -59,8 +59,20 @@ fn piece_square(a: Point, b: Point, x0: f64, x1: f64, y0: f64, y1: f64) -> (f64,
     let (mut best, mut inside) = (f64::INFINITY, false);
     for w in cuts.windows(2) {
         let (p, q, m) = (at(w[0]), at(w[1]), at(0.5 * (w[0] + w[1])));
-        let side_x = if m.x < x0 { Some(x0) } else if m.x > x1 { Some(x1) } else { None };
-        let side_y = if m.y < y0 { Some(y0) } else if m.y > y1 { Some(y1) } else { None };
+        let side_x = if m.x < x0 {
+            Some(x0)
+        } else if m.x > x1 {
+            Some(x1)
+        } else {
+            None
+        };
+        let side_y = if m.y < y0 {
+            Some(y0)
+        } else if m.y > y1 {
+            Some(y1)
+        } else {
+            None
+        };
         let d = match (side_x, side_y) {
             (None, None) => {
                 inside |= m.x > x0 + TOL && m.x < x1 - TOL && m.y > y0 + TOL && m.y < y1 - TOL;
@@ -114,7 +126,11 @@ pub fn piece_is_free(grid: &OccupancyGrid, clearance: f64, a: Point, b: Point) -
             }
             let (xf, yf) = (x as f64, y as f64);
             let (d, inside) = piece_square(a, b, xf - 0.5, xf + 0.5, yf - 0.5, yf + 0.5);
-            let hit = if clearance > 0.0 { !keeps(d, clearance) } else { inside || crosses_pinch(grid, a, b, x, y) || along_inner_edge(grid, a, b, x, y) };
+            let hit = if clearance > 0.0 {
+                !keeps(d, clearance)
+            } else {
+                inside || crosses_pinch(grid, a, b, x, y) || along_inner_edge(grid, a, b, x, y)
+            };
             if hit {
                 return false;
             }
@@ -131,9 +147,18 @@ fn along_inner_edge(grid: &OccupancyGrid, a: Point, b: Point, x: i64, y: i64) ->
     let (xf, yf) = (x as f64, y as f64);
     let span = |lo: f64, hi: f64, c: f64| hi.min(c + 0.5) - lo.max(c - 0.5) > TOL;
     (vertical && grid.is_blocked(x + 1, y) && (a.x - (xf + 0.5)).abs() < TOL && span(a.y.min(b.y), a.y.max(b.y), yf))
-        || (vertical && grid.is_blocked(x - 1, y) && (a.x - (xf - 0.5)).abs() < TOL && span(a.y.min(b.y), a.y.max(b.y), yf))
-        || (horizontal && grid.is_blocked(x, y + 1) && (a.y - (yf + 0.5)).abs() < TOL && span(a.x.min(b.x), a.x.max(b.x), xf))
-        || (horizontal && grid.is_blocked(x, y - 1) && (a.y - (yf - 0.5)).abs() < TOL && span(a.x.min(b.x), a.x.max(b.x), xf))
+        || (vertical
+            && grid.is_blocked(x - 1, y)
+            && (a.x - (xf - 0.5)).abs() < TOL
+            && span(a.y.min(b.y), a.y.max(b.y), yf))
+        || (horizontal
+            && grid.is_blocked(x, y + 1)
+            && (a.y - (yf + 0.5)).abs() < TOL
+            && span(a.x.min(b.x), a.x.max(b.x), xf))
+        || (horizontal
+            && grid.is_blocked(x, y - 1)
+            && (a.y - (yf - 0.5)).abs() < TOL
+            && span(a.x.min(b.x), a.x.max(b.x), xf))
 }
 
 /// At clearance 0, a corner shared by two diagonal blocked cells with the other two cells free
@@ -148,13 +173,23 @@ fn crosses_pinch(grid: &OccupancyGrid, a: Point, b: Point, x: i64, y: i64) -> bo
 }
 
 /// Checks a polyline: free pieces, starts at `from`, ends at `to`. Returns the problems.
-fn check_polyline(grid: &OccupancyGrid, clearance: f64, path: &[Point], from: Point, to: Point, report: &mut CheckReport) -> Vec<String> {
+fn check_polyline(
+    grid: &OccupancyGrid,
+    clearance: f64,
+    path: &[Point],
+    from: Point,
+    to: Point,
+    report: &mut CheckReport,
+) -> Vec<String> {
     let mut out = Vec::new();
     let same = |p: Point, q: Point| (p.x - q.x).abs() < 1e-6 && (p.y - q.y).abs() < 1e-6;
     match (path.first(), path.last()) {
         (Some(&first), Some(&last)) => {
             if !same(first, from) || !same(last, to) {
-                out.push(format!("path runs ({}, {}) -> ({}, {}), expected ({}, {}) -> ({}, {})", first.x, first.y, last.x, last.y, from.x, from.y, to.x, to.y));
+                out.push(format!(
+                    "path runs ({}, {}) -> ({}, {}), expected ({}, {}) -> ({}, {})",
+                    first.x, first.y, last.x, last.y, from.x, from.y, to.x, to.y
+                ));
             }
         }
         _ => out.push("path is empty".to_string()),
@@ -162,7 +197,10 @@ fn check_polyline(grid: &OccupancyGrid, clearance: f64, path: &[Point], from: Po
     for w in path.windows(2) {
         report.pieces_checked += 1;
         if !piece_is_free(grid, clearance, w[0], w[1]) {
-            out.push(format!("piece ({}, {}) -> ({}, {}) comes closer than {clearance} to an obstacle", w[0].x, w[0].y, w[1].x, w[1].y));
+            out.push(format!(
+                "piece ({}, {}) -> ({}, {}) comes closer than {clearance} to an obstacle",
+                w[0].x, w[0].y, w[1].x, w[1].y
+            ));
             break;
         }
     }
@@ -189,7 +227,12 @@ pub fn check_plan(grid: &OccupancyGrid, clearance: f64, plan: &TourPlan, visit_a
     let goals: Vec<Point> = plan.goals.iter().map(|g| g.centre()).collect();
     for (i, g) in goals.iter().enumerate() {
         if !piece_is_free(grid, clearance, *g, *g) {
-            report.add(None, None, "goal", format!("goal {i} at ({}, {}) is not free at clearance {clearance}", g.x, g.y));
+            report.add(
+                None,
+                None,
+                "goal",
+                format!("goal {i} at ({}, {}) is not free at clearance {clearance}", g.x, g.y),
+            );
         }
     }
     let mut visits = vec![0usize; goals.len()];
@@ -203,25 +246,48 @@ pub fn check_plan(grid: &OccupancyGrid, clearance: f64, plan: &TourPlan, visit_a
     }
     let sum: f64 = plan.robots.iter().map(|r| r.length).sum();
     if !close(sum, plan.length) {
-        report.add(None, None, "length", format!("plan length {} differs from the sum of robot lengths {sum}", plan.length));
+        report.add(
+            None,
+            None,
+            "length",
+            format!("plan length {} differs from the sum of robot lengths {sum}", plan.length),
+        );
     }
     report
 }
 
-fn check_robot(grid: &OccupancyGrid, clearance: f64, robot: &crate::solution::RobotPlan, goals: &[Point], visits: &mut [usize], (visit_all, closed): (bool, bool), report: &mut CheckReport) {
+fn check_robot(
+    grid: &OccupancyGrid,
+    clearance: f64,
+    robot: &crate::solution::RobotPlan,
+    goals: &[Point],
+    visits: &mut [usize],
+    (visit_all, closed): (bool, bool),
+    report: &mut CheckReport,
+) {
     let r = Some(robot.id);
     let mut at = robot.start;
     let mut reached = Vec::new();
     for (j, seg) in robot.segments.iter().enumerate() {
         let s = Some(j);
         if (seg.from.x - at.x).abs() > 1e-6 || (seg.from.y - at.y).abs() > 1e-6 {
-            report.add(r, s, "gap", format!("segment starts at ({}, {}) but the robot is at ({}, {})", seg.from.x, seg.from.y, at.x, at.y));
+            report.add(
+                r,
+                s,
+                "gap",
+                format!("segment starts at ({}, {}) but the robot is at ({}, {})", seg.from.x, seg.from.y, at.x, at.y),
+            );
         }
         at = seg.to;
         if let Some(g) = seg.to_goal {
             match goals.get(g) {
                 Some(p) if (p.x - seg.to.x).abs() < 1e-6 && (p.y - seg.to.y).abs() < 1e-6 => {}
-                _ => report.add(r, s, "goal", format!("segment claims to reach goal {g} but ends at ({}, {})", seg.to.x, seg.to.y)),
+                _ => report.add(
+                    r,
+                    s,
+                    "goal",
+                    format!("segment claims to reach goal {g} but ends at ({}, {})", seg.to.x, seg.to.y),
+                ),
             }
         }
         if seg.status == SegmentStatus::Failed {
@@ -246,12 +312,23 @@ fn check_robot(grid: &OccupancyGrid, clearance: f64, robot: &crate::solution::Ro
         }
     }
     if closed && ((at.x - robot.start.x).abs() > 1e-6 || (at.y - robot.start.y).abs() > 1e-6) {
-        report.add(r, None, "tour", format!("tour ends at ({}, {}), not back at the start ({}, {})", at.x, at.y, robot.start.x, robot.start.y));
+        report.add(
+            r,
+            None,
+            "tour",
+            format!("tour ends at ({}, {}), not back at the start ({}, {})", at.x, at.y, robot.start.x, robot.start.y),
+        );
     }
     check_tour_visits(robot, goals.len(), &reached, visit_all, report);
 }
 
-fn check_tour_visits(robot: &crate::solution::RobotPlan, n_goals: usize, reached: &[usize], visit_all: bool, report: &mut CheckReport) {
+fn check_tour_visits(
+    robot: &crate::solution::RobotPlan,
+    n_goals: usize,
+    reached: &[usize],
+    visit_all: bool,
+    report: &mut CheckReport,
+) {
     let r = Some(robot.id);
     let mut seen = vec![false; n_goals];
     for &g in &robot.tour {
@@ -273,7 +350,12 @@ fn check_tour_visits(robot: &crate::solution::RobotPlan, n_goals: usize, reached
     }
     let sum: f64 = robot.segments.iter().map(|s| s.length).sum();
     if !close(sum, robot.length) {
-        report.add(r, None, "length", format!("robot length {} differs from the sum of its segments {sum}", robot.length));
+        report.add(
+            r,
+            None,
+            "length",
+            format!("robot length {} differs from the sum of its segments {sum}", robot.length),
+        );
     }
 }
 

@@ -108,7 +108,14 @@ impl FleetReport {
 ///
 /// A trajectory with out-of-order times or a jump at one time is left out of the pairwise
 /// check (its position is undefined); the problem says so.
-pub fn check_fleet(grid: &OccupancyGrid, clearance: f64, radius: f64, v_max: f64, trajectories: &[FleetTrajectory], visits: &[(usize, Point)]) -> FleetReport {
+pub fn check_fleet(
+    grid: &OccupancyGrid,
+    clearance: f64,
+    radius: f64,
+    v_max: f64,
+    trajectories: &[FleetTrajectory],
+    visits: &[(usize, Point)],
+) -> FleetReport {
     let mut report = FleetReport::default();
     let params_ok = check_params(clearance, radius, v_max, &mut report);
     let mut timed = Vec::new();
@@ -156,8 +163,14 @@ fn check_times(traj: &FleetTrajectory, report: &mut FleetReport) -> bool {
         report.add(r, "time", "trajectory is empty".to_string());
         return false;
     };
-    if let Some((k, q)) = traj.points.iter().enumerate().find(|(_, q)| !(q.t.is_finite() && q.p.x.is_finite() && q.p.y.is_finite())) {
-        report.add(r, "time", format!("point {k} ({}, {}, {}) is not finite; trajectory not checked", q.t, q.p.x, q.p.y));
+    if let Some((k, q)) =
+        traj.points.iter().enumerate().find(|(_, q)| !(q.t.is_finite() && q.p.x.is_finite() && q.p.y.is_finite()))
+    {
+        report.add(
+            r,
+            "time",
+            format!("point {k} ({}, {}, {}) is not finite; trajectory not checked", q.t, q.p.x, q.p.y),
+        );
         return false;
     }
     if first.t.abs() > TOL {
@@ -166,9 +179,25 @@ fn check_times(traj: &FleetTrajectory, report: &mut FleetReport) -> bool {
     for (k, w) in traj.points.windows(2).enumerate() {
         let (p, q) = (w[0], w[1]);
         if q.t < p.t {
-            report.add(r, "time", format!("time goes back from {} to {} at point {}; robot left out of the conflict check", p.t, q.t, k + 1));
+            report.add(
+                r,
+                "time",
+                format!(
+                    "time goes back from {} to {} at point {}; robot left out of the conflict check",
+                    p.t,
+                    q.t,
+                    k + 1
+                ),
+            );
         } else if q.t == p.t && p.p.distance(q.p) > TOL {
-            report.add(r, "time", format!("jump from ({}, {}) to ({}, {}) at t = {}; robot left out of the conflict check", p.p.x, p.p.y, q.p.x, q.p.y, p.t));
+            report.add(
+                r,
+                "time",
+                format!(
+                    "jump from ({}, {}) to ({}, {}) at t = {}; robot left out of the conflict check",
+                    p.p.x, p.p.y, q.p.x, q.p.y, p.t
+                ),
+            );
         }
     }
     true
@@ -182,12 +211,19 @@ fn ordered(traj: &FleetTrajectory) -> bool {
 fn check_collisions(grid: &OccupancyGrid, clearance: f64, traj: &FleetTrajectory, report: &mut FleetReport) {
     let pts = &traj.points;
     if pts.len() == 1 && !piece_is_free(grid, clearance, pts[0].p, pts[0].p) {
-        report.add(Some(traj.robot), "collision", format!("point ({}, {}) is not free at clearance {clearance}", pts[0].p.x, pts[0].p.y));
+        report.add(
+            Some(traj.robot),
+            "collision",
+            format!("point ({}, {}) is not free at clearance {clearance}", pts[0].p.x, pts[0].p.y),
+        );
     }
     for (k, w) in pts.windows(2).enumerate() {
         let (a, b) = (w[0].p, w[1].p);
         if !piece_is_free(grid, clearance, a, b) {
-            let msg = format!("piece {k} ({}, {}) -> ({}, {}) at t = {}..{} comes closer than {clearance} to an obstacle", a.x, a.y, b.x, b.y, w[0].t, w[1].t);
+            let msg = format!(
+                "piece {k} ({}, {}) -> ({}, {}) at t = {}..{} comes closer than {clearance} to an obstacle",
+                a.x, a.y, b.x, b.y, w[0].t, w[1].t
+            );
             report.add(Some(traj.robot), "collision", msg);
         }
     }
@@ -197,7 +233,12 @@ fn check_speed(v_max: f64, traj: &FleetTrajectory, report: &mut FleetReport) {
     for (k, w) in traj.points.windows(2).enumerate() {
         let (dt, d) = (w[1].t - w[0].t, w[0].p.distance(w[1].p));
         if dt > 0.0 && d > v_max * dt * (1.0 + SPEED_TOL) {
-            let msg = format!("piece {k} covers {d} in time {dt} (t = {}..{}): speed {} above {v_max}", w[0].t, w[1].t, d / dt);
+            let msg = format!(
+                "piece {k} covers {d} in time {dt} (t = {}..{}): speed {} above {v_max}",
+                w[0].t,
+                w[1].t,
+                d / dt
+            );
             report.add(Some(traj.robot), "speed", msg);
         }
     }
@@ -215,11 +256,16 @@ fn check_visits(trajectories: &[FleetTrajectory], visits: &[(usize, Point)], rep
     for &(robot, g) in visits {
         let mut own = trajectories.iter().filter(|t| t.robot == robot).peekable();
         if own.peek().is_none() {
-            report.add(Some(robot), "goal", format!("robot {robot} has no trajectory to visit goal ({}, {})", g.x, g.y));
+            report.add(
+                Some(robot),
+                "goal",
+                format!("robot {robot} has no trajectory to visit goal ({}, {})", g.x, g.y),
+            );
             continue;
         }
         let passes = |t: &FleetTrajectory| {
-            t.points.iter().any(|q| q.p.distance(g) <= GOAL_TOL) || t.points.windows(2).any(|w| segment_distance(g, w[0].p, w[1].p) <= GOAL_TOL)
+            t.points.iter().any(|q| q.p.distance(g) <= GOAL_TOL)
+                || t.points.windows(2).any(|w| segment_distance(g, w[0].p, w[1].p) <= GOAL_TOL)
         };
         if !own.any(passes) {
             report.add(Some(robot), "goal", format!("robot {robot} never passes goal ({}, {})", g.x, g.y));
@@ -239,7 +285,12 @@ struct Bbox {
 impl Bbox {
     fn of(points: &[Point]) -> Self {
         let init = Self { x0: f64::INFINITY, x1: f64::NEG_INFINITY, y0: f64::INFINITY, y1: f64::NEG_INFINITY };
-        points.iter().fold(init, |b, p| Self { x0: b.x0.min(p.x), x1: b.x1.max(p.x), y0: b.y0.min(p.y), y1: b.y1.max(p.y) })
+        points.iter().fold(init, |b, p| Self {
+            x0: b.x0.min(p.x),
+            x1: b.x1.max(p.x),
+            y0: b.y0.min(p.y),
+            y1: b.y1.max(p.y),
+        })
     }
 
     fn union(self, o: Self) -> Self {
@@ -275,7 +326,8 @@ struct Track {
 
 impl Track {
     fn new(traj: &FleetTrajectory, lo: f64, hi: f64, window: usize) -> Self {
-        let (mut times, mut pts) = (Vec::with_capacity(traj.points.len() + 2), Vec::with_capacity(traj.points.len() + 2));
+        let (mut times, mut pts) =
+            (Vec::with_capacity(traj.points.len() + 2), Vec::with_capacity(traj.points.len() + 2));
         for q in &traj.points {
             if times.last() == Some(&q.t) {
                 *pts.last_mut().expect("pts and times have equal length") = q.p;
@@ -374,7 +426,14 @@ impl Sweep<'_> {
         let violating = dmin < self.thr;
         if violating {
             let lerp = |p: Point, q: Point| Point::new(p.x + u * (q.x - p.x), p.y + u * (q.y - p.y));
-            let c = FleetConflict { a: self.a.id, b: self.b.id, t: t + u * (next - t), distance: dmin, at_a: lerp(pa0, pa1), at_b: lerp(pb0, pb1) };
+            let c = FleetConflict {
+                a: self.a.id,
+                b: self.b.id,
+                t: t + u * (next - t),
+                distance: dmin,
+                at_a: lerp(pa0, pa1),
+                at_b: lerp(pb0, pb1),
+            };
             match self.conflicts.last_mut() {
                 Some(last) if self.open => {
                     if c.distance < last.distance {
@@ -577,7 +636,12 @@ mod tests {
     fn goals_must_be_passed() {
         let grid = open(5, 2);
         let t = traj(0, &[(0.0, 0.0, 0.0), (4.0, 4.0, 0.0)]);
-        let visits = [(0, Point::new(2.0, 0.0)), (0, Point::new(4.0, 0.0)), (0, Point::new(2.0, 1.0)), (5, Point::new(0.0, 0.0))];
+        let visits = [
+            (0, Point::new(2.0, 0.0)),
+            (0, Point::new(4.0, 0.0)),
+            (0, Point::new(2.0, 1.0)),
+            (5, Point::new(0.0, 0.0)),
+        ];
         let r = check_fleet(&grid, 0.0, 0.5, 1.0, &[t], &visits);
         let got: Vec<_> = r.problems.iter().map(|p| (p.robot, p.kind)).collect();
         assert_eq!(got, vec![(Some(0), "goal"), (Some(5), "goal")]);
@@ -619,24 +683,29 @@ mod tests {
     }
 
     fn arb_trajectory() -> impl Strategy<Value = Vec<(f64, f64, f64)>> {
-        proptest::collection::vec((prop_oneof![Just(0.0), 0.05f64..2.0], 0.0f64..6.0, 0.0f64..6.0), 1..8).prop_map(|v| {
-            let mut t = 0.0;
-            v.into_iter()
-                .enumerate()
-                .map(|(k, (dt, x, y))| {
-                    if k > 0 {
-                        t += dt.max(0.05);
-                    }
-                    (t, x, y)
-                })
-                .collect()
-        })
+        proptest::collection::vec((prop_oneof![Just(0.0), 0.05f64..2.0], 0.0f64..6.0, 0.0f64..6.0), 1..8).prop_map(
+            |v| {
+                let mut t = 0.0;
+                v.into_iter()
+                    .enumerate()
+                    .map(|(k, (dt, x, y))| {
+                        if k > 0 {
+                            t += dt.max(0.05);
+                        }
+                        (t, x, y)
+                    })
+                    .collect()
+            },
+        )
     }
 
     /// Dense sampled minimum distance of two trajectories over `[0, end]`.
     fn sampled_min(a: &FleetTrajectory, b: &FleetTrajectory, end: f64) -> f64 {
         let n = 20_000;
-        (0..=n).map(|k| end * f64::from(k) / f64::from(n)).map(|t| position(a, t).distance(position(b, t))).fold(f64::INFINITY, f64::min)
+        (0..=n)
+            .map(|k| end * f64::from(k) / f64::from(n))
+            .map(|t| position(a, t).distance(position(b, t)))
+            .fold(f64::INFINITY, f64::min)
     }
 
     proptest! {

@@ -43,17 +43,20 @@ pub fn run<T: Send>(py: Python<'_>, work: impl FnOnce() -> multigoal_core::Resul
                 .map(ToString::to_string)
                 .or_else(|| payload.downcast_ref::<String>().cloned())
                 .unwrap_or_else(|| "unknown panic".to_string());
-            let at = LAST_PANIC_AT.lock().ok().and_then(|mut last| last.take()).map(|l| format!(" (at {l})")).unwrap_or_default();
+            let at = LAST_PANIC_AT
+                .lock()
+                .ok()
+                .and_then(|mut last| last.take())
+                .map(|l| format!(" (at {l})"))
+                .unwrap_or_default();
             Err(make(py, "InternalError", &format!("internal error in the planner core: {text}{at}"), None))
         }
     }
 }
 
 fn make(py: Python<'_>, class: &str, message: &str, kwargs: Option<&Bound<'_, PyDict>>) -> PyErr {
-    let built = py
-        .import("multigoal.exceptions")
-        .and_then(|m| m.getattr(class))
-        .and_then(|cls| cls.call((message,), kwargs));
+    let built =
+        py.import("multigoal.exceptions").and_then(|m| m.getattr(class)).and_then(|cls| cls.call((message,), kwargs));
     match built {
         Ok(instance) => PyErr::from_value(instance),
         Err(err) => err,

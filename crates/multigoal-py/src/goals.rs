@@ -11,7 +11,12 @@ use crate::grid::PyCollisionModel;
 /// Raises `InvalidGoalError` for the first unusable goal of a `(n, 2)` int64 array.
 #[pyfunction]
 #[pyo3(signature = (model, goals, min_goals = 2))]
-pub fn validate_goals(py: Python<'_>, model: &PyCollisionModel, goals: PyReadonlyArray2<'_, i64>, min_goals: usize) -> PyResult<()> {
+pub fn validate_goals(
+    py: Python<'_>,
+    model: &PyCollisionModel,
+    goals: PyReadonlyArray2<'_, i64>,
+    min_goals: usize,
+) -> PyResult<()> {
     let m = model.inner.clone();
     let cells = array_to_cells(&goals);
     run(py, move || core_validate_goals(&m, &cells, min_goals))
@@ -19,7 +24,12 @@ pub fn validate_goals(py: Python<'_>, model: &PyCollisionModel, goals: PyReadonl
 
 /// `count` distinct, mutually reachable random free goals, seeded.
 #[pyfunction]
-pub fn random_goals<'py>(py: Python<'py>, model: &PyCollisionModel, count: usize, seed: u64) -> PyResult<Bound<'py, PyArray2<i64>>> {
+pub fn random_goals<'py>(
+    py: Python<'py>,
+    model: &PyCollisionModel,
+    count: usize,
+    seed: u64,
+) -> PyResult<Bound<'py, PyArray2<i64>>> {
     let m = model.inner.clone();
     let cells = run(py, move || core_random_goals(&m, count, seed))?;
     cells_to_array(py, &cells)

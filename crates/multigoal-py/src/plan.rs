@@ -16,7 +16,12 @@ use numpy::PyArrayMethods;
 
 /// Plans a closed single-robot tour through `goals` ((n, 2) int64) with the settings dict.
 #[pyfunction]
-pub fn plan_tour<'py>(py: Python<'py>, model: &PyCollisionModel, goals: PyReadonlyArray2<'_, i64>, settings: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
+pub fn plan_tour<'py>(
+    py: Python<'py>,
+    model: &PyCollisionModel,
+    goals: PyReadonlyArray2<'_, i64>,
+    settings: &Bound<'py, PyDict>,
+) -> PyResult<Bound<'py, PyDict>> {
     let m = model.inner.clone();
     let cells = array_to_cells(&goals);
     let parsed = tour_settings(settings)?;
@@ -27,7 +32,11 @@ pub fn plan_tour<'py>(py: Python<'py>, model: &PyCollisionModel, goals: PyReadon
 /// A closed tour from point 0 over `points` ((n, 2) float64) on straight-line distances,
 /// by the settings' `order` (and GA parameters).
 #[pyfunction]
-pub fn order_tour(py: Python<'_>, points: PyReadonlyArray2<'_, f64>, settings: &Bound<'_, PyDict>) -> PyResult<Vec<usize>> {
+pub fn order_tour(
+    py: Python<'_>,
+    points: PyReadonlyArray2<'_, f64>,
+    settings: &Bound<'_, PyDict>,
+) -> PyResult<Vec<usize>> {
     let pts = array_to_points(&points);
     let parsed = tour_settings(settings)?;
     run(py, move || order_points(&pts, &parsed?))
@@ -35,7 +44,11 @@ pub fn order_tour(py: Python<'_>, points: PyReadonlyArray2<'_, f64>, settings: &
 
 /// A closed tour from node 0 over a symmetric (n, n) float64 distance matrix.
 #[pyfunction]
-pub fn order_matrix(py: Python<'_>, distances: PyReadonlyArray2<'_, f64>, settings: &Bound<'_, PyDict>) -> PyResult<Vec<usize>> {
+pub fn order_matrix(
+    py: Python<'_>,
+    distances: PyReadonlyArray2<'_, f64>,
+    settings: &Bound<'_, PyDict>,
+) -> PyResult<Vec<usize>> {
     let view = distances.as_array();
     let n = view.nrows();
     let d: Vec<f64> = view.iter().copied().collect();
@@ -46,14 +59,25 @@ pub fn order_matrix(py: Python<'_>, distances: PyReadonlyArray2<'_, f64>, settin
 /// Plans a fleet through `goals` from `starts` ((m, 2) int64; empty: `robots` default
 /// starts) with the settings dict (its `mode`, `objective`, `open`, `robot_radius` keys too).
 #[pyfunction]
-pub fn plan_fleet<'py>(py: Python<'py>, model: &PyCollisionModel, goals: PyReadonlyArray2<'_, i64>, starts: PyReadonlyArray2<'_, i64>, robots: usize, settings: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
+pub fn plan_fleet<'py>(
+    py: Python<'py>,
+    model: &PyCollisionModel,
+    goals: PyReadonlyArray2<'_, i64>,
+    starts: PyReadonlyArray2<'_, i64>,
+    robots: usize,
+    settings: &Bound<'py, PyDict>,
+) -> PyResult<Bound<'py, PyDict>> {
     let m = model.inner.clone();
     let cells = array_to_cells(&goals);
     let given = array_to_cells(&starts);
     let parsed = fleet_settings(settings)?;
     let (plan, starts) = run(py, move || {
         let settings = parsed?;
-        let starts = if given.is_empty() { default_starts(&m, &cells, robots, settings.radius, settings.tour.seed)? } else { given };
+        let starts = if given.is_empty() {
+            default_starts(&m, &cells, robots, settings.radius, settings.tour.seed)?
+        } else {
+            given
+        };
         Ok((plan_fleet_tours(&m, &cells, &starts, &settings)?, starts))
     })?;
     let out = plan_to_dict(py, &plan)?;

@@ -15,7 +15,13 @@ use crate::settings::tour_settings;
 /// The path from `start` to `goal` as a segment dict (`status` ok, fallback or failed;
 /// `path`, `initial_path`, `length`, `message`, `planner`).
 #[pyfunction]
-pub fn find_path<'py>(py: Python<'py>, model: &PyCollisionModel, start: (i64, i64), goal: (i64, i64), settings: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
+pub fn find_path<'py>(
+    py: Python<'py>,
+    model: &PyCollisionModel,
+    start: (i64, i64),
+    goal: (i64, i64),
+    settings: &Bound<'py, PyDict>,
+) -> PyResult<Bound<'py, PyDict>> {
     let m = model.inner.clone();
     let parsed = tour_settings(settings)?;
     let goals = [Cell::new(start.0, start.1), Cell::new(goal.0, goal.1)];

@@ -69,8 +69,18 @@ pub fn fleet_settings(d: &Bound<'_, PyDict>) -> PyResult<multigoal_core::Result<
     let radius: f64 = get(d, "robot_radius", 0.5)?;
     Ok((|| {
         if !(radius.is_finite() && radius > 0.0) {
-            return Err(multigoal_core::PlanError::InvalidParameter { name: "robot_radius", message: format!("{radius:?} (must be a positive number of cells)") });
+            return Err(multigoal_core::PlanError::InvalidParameter {
+                name: "robot_radius",
+                message: format!("{radius:?} (must be a positive number of cells)"),
+            });
         }
-        Ok(FleetSettings { mode: FleetMode::parse(&mode)?, objective: Objective::parse(&objective)?, open, radius, tour: tour?, budget: FleetBudget::default() })
+        Ok(FleetSettings {
+            mode: FleetMode::parse(&mode)?,
+            objective: Objective::parse(&objective)?,
+            open,
+            radius,
+            tour: tour?,
+            budget: FleetBudget::default(),
+        })
     })())
 }

@@ -52,18 +52,38 @@ fn segment(d: &Bound<'_, PyDict>) -> PyResult<Segment> {
 fn robot(d: &Bound<'_, PyDict>) -> PyResult<RobotPlan> {
     let list: Bound<'_, PyList> = item(d, "segments")?;
     let segments = list.iter().map(|s| segment(s.cast::<PyDict>()?)).collect::<PyResult<Vec<_>>>()?;
-    Ok(RobotPlan { id: item(d, "id")?, start: point(d, "start")?, tour: item(d, "tour")?, segments, length: item(d, "length")?, trajectory: None })
+    Ok(RobotPlan {
+        id: item(d, "id")?,
+        start: point(d, "start")?,
+        tour: item(d, "tour")?,
+        segments,
+        length: item(d, "length")?,
+        trajectory: None,
+    })
 }
 
 /// Checks a plan (dict with `goals` (n, 2) int64, `robots`, `length`) against the grid at the
 /// clearance. Returns `{"valid": bool, "problems": [dict], "pieces_checked": int}`.
 #[pyfunction]
 #[pyo3(signature = (grid, clearance, plan, visit_all, closed = true))]
-pub fn check_plan<'py>(py: Python<'py>, grid: &PyGrid, clearance: f64, plan: &Bound<'py, PyDict>, visit_all: bool, closed: bool) -> PyResult<Bound<'py, PyDict>> {
+pub fn check_plan<'py>(
+    py: Python<'py>,
+    grid: &PyGrid,
+    clearance: f64,
+    plan: &Bound<'py, PyDict>,
+    visit_all: bool,
+    closed: bool,
+) -> PyResult<Bound<'py, PyDict>> {
     let goals: PyReadonlyArray2<'_, i64> = item(plan, "goals")?;
     let robots: Bound<'_, PyList> = item(plan, "robots")?;
     let robots = robots.iter().map(|r| robot(r.cast::<PyDict>()?)).collect::<PyResult<Vec<_>>>()?;
-    let tour = TourPlan { status: PlanStatus::Ok, goals: array_to_cells(&goals), robots, length: item(plan, "length")?, timings: Timings::default() };
+    let tour = TourPlan {
+        status: PlanStatus::Ok,
+        goals: array_to_cells(&goals),
+        robots,
+        length: item(plan, "length")?,
+        timings: Timings::default(),
+    };
     let g = grid.inner.clone();
     let report = run(py, move || Ok(core_check_plan(&g, clearance, &tour, visit_all, closed)))?;
     let out = PyDict::new(py);
@@ -87,11 +107,22 @@ pub fn check_plan<'py>(py: Python<'py>, grid: &PyGrid, clearance: f64, plan: &Bo
 /// (robot, x, y)). Returns `{"valid", "problems": [dict], "conflicts": [dict], "pairs_checked"}`.
 #[pyfunction]
 #[pyo3(signature = (grid, clearance, radius, trajectories, visits, v_max = 1.0))]
-pub fn check_fleet<'py>(py: Python<'py>, grid: &PyGrid, clearance: f64, radius: f64, trajectories: Vec<PyReadonlyArray2<'py, f64>>, visits: Vec<(usize, f64, f64)>, v_max: f64) -> PyResult<Bound<'py, PyDict>> {
+pub fn check_fleet<'py>(
+    py: Python<'py>,
+    grid: &PyGrid,
+    clearance: f64,
+    radius: f64,
+    trajectories: Vec<PyReadonlyArray2<'py, f64>>,
+    visits: Vec<(usize, f64, f64)>,
+    v_max: f64,
+) -> PyResult<Bound<'py, PyDict>> {
     let trajs: Vec<FleetTrajectory> = trajectories
         .iter()
         .enumerate()
-        .map(|(robot, a)| FleetTrajectory { robot, points: a.as_array().rows().into_iter().map(|r| TimedPoint::new(r[0], r[1], r[2])).collect() })
+        .map(|(robot, a)| FleetTrajectory {
+            robot,
+            points: a.as_array().rows().into_iter().map(|r| TimedPoint::new(r[0], r[1], r[2])).collect(),
+        })
         .collect();
     let visits: Vec<(usize, Point)> = visits.into_iter().map(|(r, x, y)| (r, Point::new(x, y))).collect();
     let g = grid.inner.clone();

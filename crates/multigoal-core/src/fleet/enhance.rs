@@ -12,7 +12,9 @@ pub fn enhance_leg(model: &CollisionModel, res: &Reservations, robot: usize, leg
     if leg.len() <= 2 {
         return leg.to_vec();
     }
-    let ok = |a: &Waypoint, b: &Waypoint| model.is_free_segment(a.p, b.p) && res.is_free_ignoring(a.p, b.p, a.t, b.t, Some(robot));
+    let ok = |a: &Waypoint, b: &Waypoint| {
+        model.is_free_segment(a.p, b.p) && res.is_free_ignoring(a.p, b.p, a.t, b.t, Some(robot))
+    };
     let mut out = vec![leg[0]];
     let mut anchor = 0;
     while anchor + 1 < leg.len() {

@@ -66,7 +66,15 @@ pub type Legs = Vec<Vec<Waypoint>>;
 
 /// Plans robots `ia` and `ib` together among `res` (which must hold neither). Returns their
 /// legs (timed waypoints per target, as prioritised planning gives them), or `None`.
-pub fn plan_pair(model: &CollisionModel, res: &Reservations, tasks: &[RobotTask], ia: usize, ib: usize, radius: f64, max_expansions: usize) -> Option<(Legs, Legs)> {
+pub fn plan_pair(
+    model: &CollisionModel,
+    res: &Reservations,
+    tasks: &[RobotTask],
+    ia: usize,
+    ib: usize,
+    radius: f64,
+    max_expansions: usize,
+) -> Option<(Legs, Legs)> {
     let (ta, tb) = (&tasks[ia], &tasks[ib]);
     let start = State { a: (ta.start.x, ta.start.y, 0), b: (tb.start.x, tb.start.y, 0), step: 0 };
     let h = |s: &State| remaining(ta, cell(s.a), s.a.2).max(remaining(tb, cell(s.b), s.b.2)) / STEP;

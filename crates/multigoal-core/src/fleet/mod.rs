@@ -61,7 +61,10 @@ impl FleetMode {
         match name {
             "visit-all" => Ok(Self::VisitAll),
             "split" => Ok(Self::Split),
-            _ => Err(PlanError::InvalidParameter { name: "mode", message: format!("unknown value {name:?} (choose from visit-all, split)") }),
+            _ => Err(PlanError::InvalidParameter {
+                name: "mode",
+                message: format!("unknown value {name:?} (choose from visit-all, split)"),
+            }),
         }
     }
 }
@@ -97,12 +100,22 @@ pub fn validate_starts(model: &CollisionModel, starts: &[Cell], goals: &[Cell], 
         }
         if let Some(&g) = goals.first() {
             if label[grid.index(s)] != label[grid.index(g)] {
-                return Err(PlanError::InvalidPoint { role: "start", cell: s, problem: PointProblem::Unreachable { from: vec![0] } });
+                return Err(PlanError::InvalidPoint {
+                    role: "start",
+                    cell: s,
+                    problem: PointProblem::Unreachable { from: vec![0] },
+                });
             }
         }
         if let Some(o) = spacing.conflict(s) {
             let j = starts[..i].iter().position(|&p| p == o).unwrap_or(0);
-            return Err(PlanError::InvalidParameter { name: "starts", message: format!("robots {j} and {i} start at ({}, {}) and ({}, {}), closer than twice the robot radius {radius}", o.x, o.y, s.x, s.y) });
+            return Err(PlanError::InvalidParameter {
+                name: "starts",
+                message: format!(
+                    "robots {j} and {i} start at ({}, {}) and ({}, {}), closer than twice the robot radius {radius}",
+                    o.x, o.y, s.x, s.y
+                ),
+            });
         }
         spacing.insert(s);
     }
@@ -122,7 +135,9 @@ pub fn default_starts(model: &CollisionModel, goals: &[Cell], m: usize, radius: 
     let (label, _) = components(model);
     let home = goals.first().map_or(NOT_FREE, |&g| label[grid.index(g)]);
     let goal_cells: HashSet<Cell> = goals.iter().copied().collect();
-    let mut cells: Vec<usize> = (0..grid.cell_count()).filter(|&i| label[i] != NOT_FREE && label[i] == home && !goal_cells.contains(&grid.cell(i))).collect();
+    let mut cells: Vec<usize> = (0..grid.cell_count())
+        .filter(|&i| label[i] != NOT_FREE && label[i] == home && !goal_cells.contains(&grid.cell(i)))
+        .collect();
     let available = cells.len();
     // each start takes a cell of its own: refuse an impossible count before any drawing
     if m > available {
@@ -153,7 +168,12 @@ pub fn default_starts(model: &CollisionModel, goals: &[Cell], m: usize, radius: 
 }
 
 /// The goal routes of every robot (goal indices in visiting order).
-fn routes(model: &CollisionModel, goals: &[Cell], starts: &[Cell], settings: &FleetSettings) -> Result<Vec<Vec<usize>>> {
+fn routes(
+    model: &CollisionModel,
+    goals: &[Cell],
+    starts: &[Cell],
+    settings: &FleetSettings,
+) -> Result<Vec<Vec<usize>>> {
     let (m, n) = (starts.len(), goals.len());
     let nodes: Vec<Cell> = starts.iter().chain(goals).copied().collect();
     let d = distance_matrix(model, &nodes, settings.tour.distance);
@@ -161,19 +181,39 @@ fn routes(model: &CollisionModel, goals: &[Cell], starts: &[Cell], settings: &Fl
         FleetMode::VisitAll => (0..m)
             .map(|r| {
                 let idx: Vec<usize> = std::iter::once(r).chain(m..m + n).collect();
-                let sub: Vec<f64> = idx.iter().flat_map(|&a| idx.iter().map(move |&b| (a, b))).map(|(a, b)| d[a * (m + n) + b]).collect();
-                let tour = order_matrix(&sub, n + 1, &TourSettings { seed: settings.tour.seed.wrapping_add(r as u64), ..settings.tour })?;
+                let sub: Vec<f64> = idx
+                    .iter()
+                    .flat_map(|&a| idx.iter().map(move |&b| (a, b)))
+                    .map(|(a, b)| d[a * (m + n) + b])
+                    .collect();
+                let tour = order_matrix(
+                    &sub,
+                    n + 1,
+                    &TourSettings { seed: settings.tour.seed.wrapping_add(r as u64), ..settings.tour },
+                )?;
                 Ok(tour[1..].iter().map(|&k| k - 1).collect())
             })
             .collect(),
         FleetMode::Split => {
-            let alloc = AllocateSettings { objective: settings.objective, open: settings.open, seed: settings.tour.seed, ..AllocateSettings::default() };
+            let alloc = AllocateSettings {
+                objective: settings.objective,
+                open: settings.open,
+                seed: settings.tour.seed,
+                ..AllocateSettings::default()
+            };
             Ok(allocate(&d, m, n, &alloc)?.routes)
         }
     }
 }
 
-fn task_of(model: &CollisionModel, planners: &mut SegmentPlanners<'_>, settings: &FleetSettings, start: Cell, route: &[usize], goals: &[Cell]) -> RobotTask {
+fn task_of(
+    model: &CollisionModel,
+    planners: &mut SegmentPlanners<'_>,
+    settings: &FleetSettings,
+    start: Cell,
+    route: &[usize],
+    goals: &[Cell],
+) -> RobotTask {
     let mut targets: Vec<Cell> = route.iter().map(|&g| goals[g]).collect();
     if !settings.open || settings.mode == FleetMode::VisitAll {
         targets.push(start);
@@ -181,7 +221,9 @@ fn task_of(model: &CollisionModel, planners: &mut SegmentPlanners<'_>, settings:
     let mut guides = Vec::with_capacity(targets.len());
     let mut at = start;
     for &to in &targets {
-        let guide = (settings.mode == FleetMode::VisitAll && at != to).then(|| guide_path(model, planners, settings, at, to)).flatten();
+        let guide = (settings.mode == FleetMode::VisitAll && at != to)
+            .then(|| guide_path(model, planners, settings, at, to))
+            .flatten();
         guides.push(guide);
         at = to;
     }
@@ -192,7 +234,13 @@ fn task_of(model: &CollisionModel, planners: &mut SegmentPlanners<'_>, settings:
 /// A*); any-angle planners (Theta*, exact) bend between cell corners, so their grid
 /// counterpart, the A* path, is followed instead. A guide is followed without further
 /// collision tests, so only a chain of free unit moves of the model is accepted.
-fn guide_path(model: &CollisionModel, planners: &mut SegmentPlanners<'_>, settings: &FleetSettings, a: Cell, b: Cell) -> Option<Vec<Cell>> {
+fn guide_path(
+    model: &CollisionModel,
+    planners: &mut SegmentPlanners<'_>,
+    settings: &FleetSettings,
+    a: Cell,
+    b: Cell,
+) -> Option<Vec<Cell>> {
     let planner = match settings.tour.planner {
         Planner::Bnm => Planner::Bnm,
         Planner::AStar | Planner::Theta | Planner::Exact => Planner::AStar,
@@ -209,7 +257,10 @@ fn is_move_chain(model: &CollisionModel, cells: &[Cell]) -> bool {
     cells.iter().all(|&c| model.is_free_cell(c))
         && cells.windows(2).all(|w| {
             let (dx, dy) = (w[1].x - w[0].x, w[1].y - w[0].y);
-            crate::collision::DIRECTIONS.iter().position(|&d| d == (dx, dy)).is_some_and(|k| model.can_move(grid.index(w[0]), k))
+            crate::collision::DIRECTIONS
+                .iter()
+                .position(|&d| d == (dx, dy))
+                .is_some_and(|k| model.can_move(grid.index(w[0]), k))
         })
 }
 
@@ -217,10 +268,18 @@ fn is_move_chain(model: &CollisionModel, cells: &[Cell]) -> bool {
 ///
 /// # Errors
 /// Invalid goals, starts or settings.
-pub fn plan_fleet_tours(model: &CollisionModel, goals: &[Cell], starts: &[Cell], settings: &FleetSettings) -> Result<TourPlan> {
+pub fn plan_fleet_tours(
+    model: &CollisionModel,
+    goals: &[Cell],
+    starts: &[Cell],
+    settings: &FleetSettings,
+) -> Result<TourPlan> {
     let t0 = Instant::now();
     if starts.is_empty() {
-        return Err(PlanError::InvalidParameter { name: "robots", message: "a fleet needs at least one robot".to_string() });
+        return Err(PlanError::InvalidParameter {
+            name: "robots",
+            message: "a fleet needs at least one robot".to_string(),
+        });
     }
     validate_goals(model, goals, 1)?;
     if starts.len() + goals.len() > MAX_GOALS {
@@ -236,15 +295,21 @@ pub fn plan_fleet_tours(model: &CollisionModel, goals: &[Cell], starts: &[Cell],
     let order_ms = ms(t_order);
     let t_paths = Instant::now();
     let mut planners = SegmentPlanners::new(model);
-    let tasks: Vec<RobotTask> = starts.iter().zip(&routes).map(|(&s, r)| task_of(model, &mut planners, settings, s, r, goals)).collect();
+    let tasks: Vec<RobotTask> =
+        starts.iter().zip(&routes).map(|(&s, r)| task_of(model, &mut planners, settings, s, r, goals)).collect();
     let mut order: Vec<usize> = (0..starts.len()).collect();
     order.sort_by_key(|&r| std::cmp::Reverse(tasks[r].targets.len()));
     let schedules = plan_fleet(model, &tasks, order, settings.radius, &settings.budget);
     let paths_ms = ms(t_paths);
     let t_enh = Instant::now();
-    let enhanced = if settings.tour.enhance == Enhance::None { schedules.iter().map(|s| s.legs.clone()).collect() } else { enhance_all(model, &tasks, &schedules, settings.radius) };
+    let enhanced = if settings.tour.enhance == Enhance::None {
+        schedules.iter().map(|s| s.legs.clone()).collect()
+    } else {
+        enhance_all(model, &tasks, &schedules, settings.radius)
+    };
     let enhance_ms = ms(t_enh);
-    let robots: Vec<RobotPlan> = (0..starts.len()).map(|r| robot_plan(r, &tasks[r], &routes[r], &schedules[r], &enhanced[r])).collect();
+    let robots: Vec<RobotPlan> =
+        (0..starts.len()).map(|r| robot_plan(r, &tasks[r], &routes[r], &schedules[r], &enhanced[r])).collect();
     let segments: Vec<&Segment> = robots.iter().flat_map(|r| &r.segments).collect();
     let status = PlanStatus::from_segments(segments);
     let length = total(robots.iter().map(|r| r.length));
@@ -253,7 +318,12 @@ pub fn plan_fleet_tours(model: &CollisionModel, goals: &[Cell], starts: &[Cell],
 }
 
 /// Timing-preserving PEM over every robot, each against the final trajectories of the others.
-fn enhance_all(model: &CollisionModel, tasks: &[RobotTask], schedules: &[Schedule], radius: f64) -> Vec<Vec<Vec<Waypoint>>> {
+fn enhance_all(
+    model: &CollisionModel,
+    tasks: &[RobotTask],
+    schedules: &[Schedule],
+    radius: f64,
+) -> Vec<Vec<Vec<Waypoint>>> {
     let mut res = Reservations::new(model.grid(), radius);
     for (r, s) in schedules.iter().enumerate() {
         res.add(r, flatten(tasks[r].start, &s.legs));
@@ -282,7 +352,18 @@ fn robot_plan(id: usize, task: &RobotTask, route: &[usize], schedule: &Schedule,
     let mut from = task.start;
     for (k, &to) in task.targets.iter().enumerate() {
         let to_goal = route.get(k).copied();
-        let mut seg = Segment { from: from.centre(), to: to.centre(), to_goal, planner: "spacetime".to_string(), status: SegmentStatus::Ok, message: String::new(), initial_path: None, path: vec![], length: 0.0, optimal_length: None };
+        let mut seg = Segment {
+            from: from.centre(),
+            to: to.centre(),
+            to_goal,
+            planner: "spacetime".to_string(),
+            status: SegmentStatus::Ok,
+            message: String::new(),
+            initial_path: None,
+            path: vec![],
+            length: 0.0,
+            optimal_length: None,
+        };
         if let Some(why) = &schedule.failure {
             seg.status = SegmentStatus::Failed;
             seg.message.clone_from(why);
@@ -321,7 +402,10 @@ mod tests {
         let model = open_model(512);
         let goals = [Cell::new(0, 0), Cell::new(10, 10)];
         let err = default_starts(&model, &goals, 1_000_000, 0.5, 1).unwrap_err();
-        assert!(matches!(err, PlanError::NotEnoughFreeCells { requested: 1_000_000, available, .. } if available == 512 * 512 - 2), "{err}");
+        assert!(
+            matches!(err, PlanError::NotEnoughFreeCells { requested: 1_000_000, available, .. } if available == 512 * 512 - 2),
+            "{err}"
+        );
     }
 
     /// Filling a map with starts is linear: every free cell but the goals gets one.
@@ -341,7 +425,14 @@ mod tests {
         let model = open_model(160);
         let goals = [Cell::new(0, 0), Cell::new(10, 10)];
         let starts = default_starts(&model, &goals, MAX_GOALS - 1, 0.5, 1).unwrap();
-        let settings = FleetSettings { mode: FleetMode::Split, objective: Objective::Makespan, open: false, radius: 0.5, tour: TourSettings::default(), budget: FleetBudget::default() };
+        let settings = FleetSettings {
+            mode: FleetMode::Split,
+            objective: Objective::Makespan,
+            open: false,
+            radius: 0.5,
+            tour: TourSettings::default(),
+            budget: FleetBudget::default(),
+        };
         let err = plan_fleet_tours(&model, &goals, &starts, &settings).unwrap_err();
         assert!(matches!(err, PlanError::InvalidParameter { name: "robots", .. }), "{err}");
     }

@@ -78,7 +78,15 @@ impl Reservations {
         // a reserved robot is within 0.25 of a sampled point of its piece, the tested robot
         // likewise, and rounding to cells moves each by up to 0.71
         let reach = (2.0 * radius + 2.0).ceil() as i64;
-        Self { width: grid.width(), height: grid.height(), radius, reach, trajectories: Vec::new(), near: vec![Vec::new(); grid.cell_count()], waiting: Vec::new() }
+        Self {
+            width: grid.width(),
+            height: grid.height(),
+            radius,
+            reach,
+            trajectories: Vec::new(),
+            near: vec![Vec::new(); grid.cell_count()],
+            waiting: Vec::new(),
+        }
     }
 
     /// Marks robots that are not planned yet as standing at their starts.
@@ -147,7 +155,11 @@ impl Reservations {
                 continue;
             }
             for n in &self.near[cy as usize * self.width + cx as usize] {
-                if n.until < t0 || n.from > t1 || Some(n.robot as usize) == ignore || seen[..n_seen.min(16)].contains(&n.robot) {
+                if n.until < t0
+                    || n.from > t1
+                    || Some(n.robot as usize) == ignore
+                    || seen[..n_seen.min(16)].contains(&n.robot)
+                {
                     continue;
                 }
                 if !self.separated(n.robot as usize, a, b, t0, t1, min_sep) {

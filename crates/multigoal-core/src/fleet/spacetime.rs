@@ -117,7 +117,12 @@ fn earliest_departure(res: &Reservations, p: Point, q: Point, t: f64, dt: f64, i
 
 /// Plans a leg; returns the timed waypoints from `(t0, from)` to the arrival at `to`
 /// (waits appear as repeated positions), or `None` within the expansion budget.
-pub fn plan_leg(model: &CollisionModel, reservations: &Reservations, leg: &Leg<'_>, ignore: Option<usize>) -> Option<Vec<Waypoint>> {
+pub fn plan_leg(
+    model: &CollisionModel,
+    reservations: &Reservations,
+    leg: &Leg<'_>,
+    ignore: Option<usize>,
+) -> Option<Vec<Waypoint>> {
     let start_index = match leg.space {
         Space::Guide(path) => path.iter().position(|&c| c == leg.from)?,
         Space::Grid => 0,

@@ -45,7 +45,13 @@ pub struct AStar {
 impl AStar {
     /// Search state for grids of `cells` cells.
     pub fn new(cells: usize) -> Self {
-        Self { g: vec![0.0; cells], parent: vec![NONE; cells], stamp: vec![0; cells], closed: vec![0; cells], generation: 0 }
+        Self {
+            g: vec![0.0; cells],
+            parent: vec![NONE; cells],
+            stamp: vec![0; cells],
+            closed: vec![0; cells],
+            generation: 0,
+        }
     }
 
     fn next_generation(&mut self) {

@@ -14,7 +14,6 @@ pub fn distance_field(model: &CollisionModel, sources: &[Cell]) -> Vec<f64> {
     distance_field_until(model, sources, &[])
 }
 
-
 /// As [`distance_field`], but stops as soon as every cell of `targets` (row-major indices)
 /// is settled; cells further away may then be left infinite or not final. With no targets it
 /// runs to the end.
@@ -39,7 +38,13 @@ pub struct DistanceField {
 impl DistanceField {
     /// Work arrays for grids of `cells` cells.
     pub fn new(cells: usize) -> Self {
-        Self { dist: vec![f64::INFINITY; cells], settled: vec![false; cells], target: vec![false; cells], touched: Vec::new(), buckets: Vec::new() }
+        Self {
+            dist: vec![f64::INFINITY; cells],
+            settled: vec![false; cells],
+            target: vec![false; cells],
+            touched: Vec::new(),
+            buckets: Vec::new(),
+        }
     }
 
     fn reset(&mut self) {
@@ -83,7 +88,8 @@ impl DistanceField {
         }
         let width = grid.width() as isize;
         let offsets: [isize; 8] = DIRECTIONS.map(|(dx, dy)| dy as isize * width + dx as isize);
-        let costs: [f64; 8] = DIRECTIONS.map(|(dx, dy)| if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 });
+        let costs: [f64; 8] =
+            DIRECTIONS.map(|(dx, dy)| if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 });
         let mut k = 0;
         'buckets: while k < self.buckets.len() {
             let bucket = std::mem::take(&mut self.buckets[k]);

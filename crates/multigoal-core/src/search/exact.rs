@@ -15,7 +15,10 @@ use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
 use std::time::Instant;
 
-use super::tangent::{arc_polyline, circle_to_circle, circle_to_point, convex_corners, in_window, point_to_circle, touch_point, turn, Corner};
+use super::tangent::{
+    arc_polyline, circle_to_circle, circle_to_point, convex_corners, in_window, point_to_circle, touch_point, turn,
+    Corner,
+};
 use super::theta::theta_star;
 use super::SearchStatus;
 use crate::collision::CollisionModel;
@@ -119,7 +122,11 @@ impl Search<'_> {
 
     /// Where entry `e` touches its node when it arrives (the start and goal are points).
     fn arrival_point(&self, e: &Entry) -> Point {
-        if e.node >= GOAL { self.at(e.node) } else { touch_point(self.at(e.node), self.c, e.o, e.psi) }
+        if e.node >= GOAL {
+            self.at(e.node)
+        } else {
+            touch_point(self.at(e.node), self.c, e.o, e.psi)
+        }
     }
 
     fn push(&mut self, entry: Entry, arrival: Point) {
@@ -146,7 +153,11 @@ impl Search<'_> {
     fn expand(&mut self, id: usize) {
         let from = self.entries[id];
         let here = self.at(from.node);
-        let goal_tangent = if from.node == START { Some(((self.goal.y - here.y).atan2(self.goal.x - here.x), here.distance(self.goal))) } else { circle_to_point(here, from.o, self.goal, self.c) };
+        let goal_tangent = if from.node == START {
+            Some(((self.goal.y - here.y).atan2(self.goal.x - here.x), here.distance(self.goal)))
+        } else {
+            circle_to_point(here, from.o, self.goal, self.c)
+        };
         if let Some((psi, len)) = goal_tangent {
             if let Some(t) = self.leave_turn(&from, psi) {
                 let e = Entry { node: GOAL, o: 0.0, psi, turn_at_parent: t, g: from.g + self.c * t + len, parent: id };
@@ -159,7 +170,11 @@ impl Search<'_> {
             }
             let target = self.corners[k];
             for o in [1.0, -1.0] {
-                let tangent = if from.node == START { point_to_circle(here, target.at, o, self.c) } else { circle_to_circle(here, from.o, target.at, o, self.c) };
+                let tangent = if from.node == START {
+                    point_to_circle(here, target.at, o, self.c)
+                } else {
+                    circle_to_circle(here, from.o, target.at, o, self.c)
+                };
                 let Some((psi, len)) = tangent else { continue };
                 if !in_window(&target, o, psi) {
                     continue;
@@ -235,7 +250,13 @@ impl Search<'_> {
 
 /// The exact shortest path between the centres of two free cells. Its corners come from
 /// `corners` (see [`convex_corners`]; pass them in to reuse them over many queries).
-pub fn exact_path_with(model: &CollisionModel, corners: &[Corner], start: Cell, goal: Cell, settings: &ExactSettings) -> ExactPath {
+pub fn exact_path_with(
+    model: &CollisionModel,
+    corners: &[Corner],
+    start: Cell,
+    goal: Cell,
+    settings: &ExactSettings,
+) -> ExactPath {
     let none = |status| ExactPath { status, points: vec![], length: f64::INFINITY, expanded: 0 };
     if !model.is_free_cell(start) || !model.is_free_cell(goal) {
         return none(ExactStatus::NoPath);
@@ -248,8 +269,19 @@ pub fn exact_path_with(model: &CollisionModel, corners: &[Corner], start: Cell, 
     let reference = theta_star(model, start, goal);
     let bound = if reference.status == SearchStatus::Found { reference.length } else { f64::INFINITY };
     // Only corners inside the ellipse of the bound can be on a path that is not longer.
-    let kept: Vec<Corner> = corners.iter().copied().filter(|k| s.distance(k.at) + k.at.distance(t) <= bound + 2.0 * c + 1e-9).collect();
-    let mut search = Search { model, corners: kept, c, start: s, goal: t, bound, settings: *settings, entries: Vec::new(), open: BinaryHeap::new() };
+    let kept: Vec<Corner> =
+        corners.iter().copied().filter(|k| s.distance(k.at) + k.at.distance(t) <= bound + 2.0 * c + 1e-9).collect();
+    let mut search = Search {
+        model,
+        corners: kept,
+        c,
+        start: s,
+        goal: t,
+        bound,
+        settings: *settings,
+        entries: Vec::new(),
+        open: BinaryHeap::new(),
+    };
     let found = search.run();
     if found.status == ExactStatus::Found {
         debug_assert!((polyline_length(&found.points) - found.length) >= -1e-6);

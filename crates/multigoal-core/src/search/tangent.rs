@@ -59,7 +59,11 @@ pub fn in_window(corner: &Corner, o: f64, psi: f64) -> bool {
 /// `None` if it would turn the wrong way.
 pub fn turn(o: f64, psi_in: f64, psi_out: f64) -> Option<f64> {
     let t = wrap_angle(o * (psi_out - psi_in));
-    if t >= -ANGLE_EPS { Some(t.max(0.0)) } else { None }
+    if t >= -ANGLE_EPS {
+        Some(t.max(0.0))
+    } else {
+        None
+    }
 }
 
 /// The point where direction ψ touches the circle of radius `c` around `at` with orientation `o`.

@@ -503,9 +503,8 @@ impl<'a> Instance<'a> {
     /// Best insertion of goals, farthest from every start first.
     fn construct(&self) -> State {
         let mut st = State { routes: vec![Vec::new(); self.m], lengths: vec![0.0; self.m], owner: vec![0; self.n] };
-        let far: Vec<f64> = (0..self.n)
-            .map(|g| (0..self.m).map(|r| self.dist(r, self.m + g)).fold(f64::INFINITY, f64::min))
-            .collect();
+        let far: Vec<f64> =
+            (0..self.n).map(|g| (0..self.m).map(|r| self.dist(r, self.m + g)).fold(f64::INFINITY, f64::min)).collect();
         let mut order: Vec<usize> = (0..self.n).collect();
         order.sort_by(|&a, &b| far[b].total_cmp(&far[a]).then(a.cmp(&b)));
         for g in order {
@@ -1044,7 +1043,6 @@ impl<'a> Instance<'a> {
         start
     }
 
-
     fn finish(&self, st: State) -> Allocation {
         let lengths: Vec<f64> = (0..self.m).map(|r| self.length(r, &st.routes[r])).collect();
         let makespan = lengths.iter().copied().fold(0.0, f64::max);
@@ -1189,7 +1187,6 @@ mod tests {
             }
         }
     }
-
 
     #[test]
     fn objectives_trade_off_on_tiny_instances() {

@@ -36,7 +36,15 @@ impl Default for GaSettings {
     /// Defaults that reach the brute-force optimum on small instances in well under a
     /// millisecond (see the tests and the benchmarks).
     fn default() -> Self {
-        Self { population: 60, generations: 0, stall: 0, tournament: 3, elitism: 2, crossover_rate: 0.9, mutation_rate: 0.4 }
+        Self {
+            population: 60,
+            generations: 0,
+            stall: 0,
+            tournament: 3,
+            elitism: 2,
+            crossover_rate: 0.9,
+            mutation_rate: 0.4,
+        }
     }
 }
 
@@ -161,7 +169,15 @@ fn random_population(n: usize, size: usize, d: &[f64], rng: &mut ChaCha8Rng) -> 
 }
 
 /// One generation: elites copied, the rest bred by tournament, crossover and mutation.
-fn breed(pop: &Population, next: &mut Population, s: &GaSettings, d: &[f64], n: usize, rng: &mut ChaCha8Rng, taken: &mut [bool]) {
+fn breed(
+    pop: &Population,
+    next: &mut Population,
+    s: &GaSettings,
+    d: &[f64],
+    n: usize,
+    rng: &mut ChaCha8Rng,
+    taken: &mut [bool],
+) {
     let m = pop.m;
     let rank = pop.ranking();
     for (slot, &e) in rank.iter().take(s.elitism).enumerate() {
@@ -232,7 +248,8 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(42);
         for trial in 0..200 {
             let n = 4 + trial % 5;
-            let pts: Vec<(f64, f64)> = (0..n).map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0))).collect();
+            let pts: Vec<(f64, f64)> =
+                (0..n).map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0))).collect();
             let dist = |a: usize, b: usize| (pts[a].0 - pts[b].0).hypot(pts[a].1 - pts[b].1);
             let tour = ga_tour(n, &dist, &GaSettings::default(), trial as u64).unwrap();
             let mut sorted = tour.clone();
@@ -241,7 +258,11 @@ mod tests {
             assert_eq!(tour[0], 0);
             let matrix: Vec<f64> = (0..n * n).map(|k| dist(k / n, k % n)).collect();
             let opt = crate::tour::testing::brute_force(&matrix, n);
-            assert!((tour_length(&tour, dist) - opt).abs() < 1e-9, "trial {trial}: n={n} {} vs {opt}", tour_length(&tour, dist));
+            assert!(
+                (tour_length(&tour, dist) - opt).abs() < 1e-9,
+                "trial {trial}: n={n} {} vs {opt}",
+                tour_length(&tour, dist)
+            );
         }
     }
 

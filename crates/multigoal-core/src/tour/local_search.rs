@@ -334,7 +334,18 @@ impl Search {
     fn new(w: Vec<f64>, n: usize, neigh: Vec<usize>, k: usize, initial: Vec<usize>) -> Self {
         let eps = (1e-12 * closed_length(&initial, &w, n) / n as f64).max(f64::MIN_POSITIVE);
         let best = initial.clone();
-        Self { w, n, neigh, k, tour: Tour::new(initial), queue: VecDeque::new(), queued: vec![false; n], eps, best, stretch: Vec::new() }
+        Self {
+            w,
+            n,
+            neigh,
+            k,
+            tour: Tour::new(initial),
+            queue: VecDeque::new(),
+            queued: vec![false; n],
+            eps,
+            best,
+            stretch: Vec::new(),
+        }
     }
 
     fn dist(&self, a: usize, b: usize) -> f64 {
@@ -489,7 +500,13 @@ impl Search {
                 let (u, v) = if t.offset(nx, c, forward) < t.offset(nx, y, forward) { (c, y) } else { (y, c) };
                 // If v is p, read the tour the other way round: then u is nx.
                 let (p, s1, s2, nx, u, v) = if v == p { (nx, s2, s1, p, v, u) } else { (p, s1, s2, nx, u, v) };
-                let at_u = if u == c { e } else if e == s1 { s2 } else { s1 };
+                let at_u = if u == c {
+                    e
+                } else if e == s1 {
+                    s2
+                } else {
+                    s1
+                };
                 // p s1..s2 nx A u v  ->  p u A' nx s2..s1 v  ->  p nx A u s2..s1 v.
                 self.tour.two_opt_move(p, s1, u, v);
                 if u != nx {
@@ -782,7 +799,8 @@ mod tests {
                 let d = if rounded { nint_matrix(pts) } else { euclidean(pts) };
                 let nint = nint_matrix(pts);
                 let exact = euclidean(pts);
-                let (mut first, mut sum_gap, mut worst, mut sum_ms, mut max_ms) = ((0.0, 0.0, 0.0, 0.0), 0.0, 0.0f64, 0.0, 0.0f64);
+                let (mut first, mut sum_gap, mut worst, mut sum_ms, mut max_ms) =
+                    ((0.0, 0.0, 0.0, 0.0), 0.0, 0.0f64, 0.0, 0.0f64);
                 for seed in 0..seeds {
                     let s = LocalSearchSettings { seed, ..LocalSearchSettings::default() };
                     let t0 = Instant::now();
