@@ -84,8 +84,10 @@ def test_cli_refuses_a_tiny_clearance_with_one_line(tmp_path, capsys):
 
 def test_an_impossible_robot_count_is_refused(tmp_path):
     grid = OccupancyGrid.from_array(np.zeros((64, 64), dtype=bool))
-    with pytest.raises(InvalidParameterError, match="cannot place 1000000 distinct robot starts"):
+    with pytest.raises(InvalidParameterError, match="1000000 robots and 2 goals exceed the limit of 20000"):
         multigoal.plan(grid, [(0, 0), (5, 5)], robots=10**6, mode="split")
+    with pytest.raises(InvalidParameterError, match="cannot place 5000 distinct robot starts"):
+        multigoal.plan(grid, [(0, 0), (5, 5)], robots=5000, mode="split")
     for robots in (2**32 + 1, 10**30, -1):
         with pytest.raises(InvalidParameterError, match="robots must be an integer from 0 to"):
             multigoal.plan(grid, [(0, 0), (5, 5)], robots=robots)
@@ -138,8 +140,12 @@ def test_a_query_point_beyond_any_map_is_a_clear_error(point):
 def test_starts_that_cannot_be_spaced_say_why():
     grid = OccupancyGrid.from_array(np.zeros((20, 20), dtype=bool))
     with pytest.raises(InvalidParameterError, match="robot starts fit pairwise 2 x robot radius") as exc:
-        multigoal.plan(grid, [(1, 1), (5, 5)], robots=2, robot_radius=1e6)
+        multigoal.plan(grid, [(5, 5), (9, 9)], robots=20, robot_radius=4)
     assert exc.value.name == "robots"
+    # a robot is a disk that keeps its radius from the border: one of 1e6 cells fits nowhere
+    with pytest.raises(InvalidParameterError, match="does not fit the 20x20 map") as exc:
+        multigoal.plan(grid, [(1, 1), (5, 5)], robots=2, robot_radius=1e6)
+    assert exc.value.name == "robot_radius"
 
 
 def test_a_path_of_one_point_has_length_plus_zero():
@@ -149,9 +155,13 @@ def test_a_path_of_one_point_has_length_plus_zero():
 
 
 @pytest.mark.parametrize("kwargs", [dict(order="best"), dict(robots=2, mode="split")])
-def test_time_limits_beyond_any_clock_mean_no_limit(kwargs):
+def test_time_limits_beyond_a_day_are_refused_by_name(kwargs):
+    # they used to panic in the core's clock arithmetic; the options table bounds them to a day
     grid = OccupancyGrid.from_array(np.zeros((12, 12), dtype=bool))
-    plan = multigoal.plan(grid, [(1, 1), (5, 5), (9, 9), (2, 8)], best_time_limit_ms=1e300, seed=1, **kwargs)
+    with pytest.raises(InvalidParameterError, match="best_time_limit_ms: 1e300 .*at most 86400000") as exc:
+        multigoal.plan(grid, [(1, 1), (5, 5), (9, 9), (2, 8)], best_time_limit_ms=1e300, seed=1, **kwargs)
+    assert exc.value.name == "best_time_limit_ms" and exc.value.value == 1e300
+    plan = multigoal.plan(grid, [(1, 1), (5, 5), (9, 9), (2, 8)], best_time_limit_ms=86_400_000, seed=1, **kwargs)
     assert plan.status == "ok"
 
 

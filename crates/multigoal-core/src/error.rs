@@ -1,7 +1,7 @@
 //! Typed errors of the core. Every input a user can get wrong maps to one variant that names
 //! the offending value; "no path" and "time budget hit" are statuses, never errors.
 
-use crate::grid::Cell;
+use crate::cell::Cell;
 
 /// Why a goal (or another point given by the caller) is not acceptable.
 #[derive(Debug, Clone, PartialEq)]

@@ -1,35 +1,42 @@
 //! # multigoal-core
 //!
 //! Multi-goal path planning on 2D occupancy grids: find a short collision-free closed tour
-//! through a set of goal cells.
+//! through a set of goal cells, for one robot or a fleet.
 //!
-//! * [`grid`]: the occupancy grid and the coordinate convention (x = column, y = row).
-//! * [`geometry`], [`collision`]: the exact collision model with a clearance.
-//! * [`search`]: A*, Dijkstra distance fields, connected components.
-//! * [`goals`]: goal validation and seeded random goals.
-//! * [`tour`]: goal ordering.
-//! * [`pipeline`]: the multi-goal planner; [`solution`]: what it returns.
-//! * [`verify`]: the independent plan checker.
+//! The modules follow the stages of a plan, each depending only on the ones before it and on
+//! the shared leaf modules:
+//!
+//! 1. [`map`]: the occupancy grid, the exact collision model at a clearance, connected regions
+//!    and distance fields.
+//! 2. [`problem`]: goals, starts and options checked once against the map.
+//! 3. [`order`]: goal ordering (GA, Held-Karp, local search) and fleet allocation.
+//! 4. [`segment`]: the planners between two goals (A*, the BNM, Theta*, the exact planner).
+//! 5. [`enhance`]: path shortening (PEM, taut).
+//! 6. [`fleet`]: timing of several robots in space-time, conflict-free.
+//! 7. [`verify`]: the independent checkers of plans and fleets.
+//!
+//! [`pipeline`] is the orchestrator, the only module that knows every stage. Shared leaf
+//! modules: [`cell`] (coordinates), [`error`], [`options`] (every option, defined once),
+//! [`settings`] (their parsed values), [`termination`] (deadline and cancel flag), [`queue`]
+//! (the search queue key) and [`solution`] (what a plan is).
 #![deny(missing_docs)]
 
-pub mod bnm;
-pub mod collision;
+pub mod cell;
+pub mod enhance;
 pub mod error;
 pub mod fleet;
-pub mod geometry;
-pub mod goals;
-pub mod grid;
-pub mod ordering;
-pub mod pem;
+pub mod map;
+pub mod options;
+pub mod order;
 pub mod pipeline;
-pub mod potential;
-pub mod search;
+pub mod problem;
+pub mod queue;
 pub mod segment;
+pub mod settings;
 pub mod solution;
-pub mod taut;
-pub mod tour;
+pub mod termination;
 pub mod verify;
-pub mod verify_fleet;
 
+pub use cell::{Cell, Point};
 pub use error::{PlanError, PointProblem, Result};
-pub use grid::{Cell, OccupancyGrid, Point};
+pub use map::grid::OccupancyGrid;

@@ -1,6 +1,8 @@
 //! What a planner returns: plans, robots, segments and their statuses.
 
-use crate::grid::{Cell, Point};
+use crate::cell::{Cell, Point};
+use crate::options::Planner;
+use crate::termination::Stop;
 
 /// Outcome of one segment (one goal to the next).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -63,6 +65,69 @@ impl PlanStatus {
     }
 }
 
+/// Why a segment has no path, or why its planner was replaced by the fallback.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Failure {
+    /// The planner searched all it could reach: the goal is not reachable from the start.
+    NoPath {
+        /// The planner that searched.
+        planner: Planner,
+    },
+    /// The Boundary Node Method stopped without reaching the goal.
+    BnmStuck {
+        /// What stopped it.
+        why: String,
+    },
+    /// A planner's own time limit (`exact_time_limit_ms`) was hit.
+    PlannerTimeLimit {
+        /// The planner.
+        planner: Planner,
+        /// Its limit in milliseconds.
+        limit_ms: f64,
+    },
+    /// The run's time limit or a cancel stopped the run before this part was planned.
+    Stopped(Stop),
+    /// A fleet robot found no conflict-free path within its search budget.
+    FleetBlocked {
+        /// The robot.
+        robot: usize,
+        /// Where and why.
+        message: String,
+    },
+}
+
+impl Failure {
+    /// The machine-readable reason used in plan files.
+    pub fn code(&self) -> &'static str {
+        match self {
+            Self::NoPath { .. } => "no_path",
+            Self::BnmStuck { .. } => "bnm_stuck",
+            Self::PlannerTimeLimit { .. } => "planner_time_limit",
+            Self::Stopped(stop) => stop.name(),
+            Self::FleetBlocked { .. } => "fleet_blocked",
+        }
+    }
+
+    /// Every reason code, for schemas and docs.
+    pub const CODES: &'static [&'static str] =
+        &["no_path", "bnm_stuck", "planner_time_limit", "time_limit", "cancelled", "fleet_blocked"];
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::NoPath { planner } => write!(f, "{} found no path", planner.name()),
+            Self::BnmStuck { why } => write!(f, "bnm failed: {why}"),
+            Self::PlannerTimeLimit { planner, limit_ms } => {
+                write!(f, "{} hit its time limit of {limit_ms} ms", planner.name())
+            }
+            Self::Stopped(Stop::TimeLimit) => write!(f, "not planned: the run's time limit was reached"),
+            Self::Stopped(Stop::Cancelled) => write!(f, "not planned: the run was cancelled"),
+            Self::FleetBlocked { message, .. } => write!(f, "{message}"),
+        }
+    }
+}
+
 /// The path of one robot from one point to the next goal.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Segment {
@@ -78,6 +143,8 @@ pub struct Segment {
     pub status: SegmentStatus,
     /// Why the segment is not `ok` (empty when it is).
     pub message: String,
+    /// The typed reason: why it failed, or (status `fallback`) why the planner was replaced.
+    pub failure: Option<Failure>,
     /// The path before enhancement, when there is one.
     pub initial_path: Option<Vec<Point>>,
     /// The final path, `from` to `to` (empty if failed).
@@ -104,6 +171,11 @@ pub struct RobotPlan {
     pub length: f64,
     /// Timed positions `(t, point)`, piecewise linear, parked after the last (fleets).
     pub trajectory: Option<Vec<(f64, Point)>>,
+}
+
+/// Milliseconds since `t`.
+pub fn elapsed_ms(t: std::time::Instant) -> f64 {
+    t.elapsed().as_secs_f64() * 1e3
 }
 
 /// Time spent per stage, in milliseconds.
@@ -134,4 +206,6 @@ pub struct TourPlan {
     pub length: f64,
     /// Time per stage.
     pub timings: Timings,
+    /// Why the run stopped early, if it did (the plan is then partial or failed).
+    pub stopped: Option<Stop>,
 }

@@ -1,6 +1,6 @@
 //! Conversions between core values and Python/numpy values.
 
-use multigoal_core::grid::{Cell, Point};
+use multigoal_core::cell::{Cell, Point};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 

@@ -5,7 +5,10 @@
 //! fills its attributes.
 
 use std::panic::{catch_unwind, AssertUnwindSafe};
-use std::sync::Mutex;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::{Arc, Mutex};
+
+use multigoal_core::termination::Termination;
 
 use multigoal_core::{PlanError, PointProblem};
 use pyo3::prelude::*;
@@ -34,24 +37,20 @@ pub fn install_quiet_panic_hook() {
 /// Runs core work without the GIL; errors become exceptions and a panic becomes
 /// `multigoal.exceptions.InternalError` instead of crossing into Python.
 pub fn run<T: Send>(py: Python<'_>, work: impl FnOnce() -> multigoal_core::Result<T> + Send) -> PyResult<T> {
-    match py.detach(|| catch_unwind(AssertUnwindSafe(work))) {
-        Ok(Ok(value)) => Ok(value),
-        Ok(Err(err)) => Err(to_pyerr(py, &err)),
-        Err(payload) => {
-            let text = payload
-                .downcast_ref::<&str>()
-                .map(ToString::to_string)
-                .or_else(|| payload.downcast_ref::<String>().cloned())
-                .unwrap_or_else(|| "unknown panic".to_string());
-            let at = LAST_PANIC_AT
-                .lock()
-                .ok()
-                .and_then(|mut last| last.take())
-                .map(|l| format!(" (at {l})"))
-                .unwrap_or_default();
-            Err(make(py, "InternalError", &format!("internal error in the planner core: {text}{at}"), None))
-        }
-    }
+    let result = py.detach(|| catch_unwind(AssertUnwindSafe(work)));
+    finish(py, result)
+}
+
+/// `InternalError` for a panic payload, with where it happened when the hook saw it.
+fn panic_error(py: Python<'_>, payload: &(dyn std::any::Any + Send)) -> PyErr {
+    let text = payload
+        .downcast_ref::<&str>()
+        .map(ToString::to_string)
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| "unknown panic".to_string());
+    let at =
+        LAST_PANIC_AT.lock().ok().and_then(|mut last| last.take()).map(|l| format!(" (at {l})")).unwrap_or_default();
+    make(py, "InternalError", &format!("internal error in the planner core: {text}{at}"), None)
 }
 
 fn make(py: Python<'_>, class: &str, message: &str, kwargs: Option<&Bound<'_, PyDict>>) -> PyErr {
@@ -132,5 +131,63 @@ pub fn to_pyerr(py: Python<'_>, err: &PlanError) -> PyErr {
     match fill(err, &kw) {
         Ok(class) => make(py, class, &err.to_string(), Some(&kw)),
         Err(e) => e,
+    }
+}
+
+/// How often a long run looks for Ctrl-C: the main thread waits this long for the result, then
+/// lets Python check its signals.
+const SIGNAL_POLL: std::time::Duration = std::time::Duration::from_millis(50);
+
+/// Runs long core work on a worker thread under a [`Termination`] with the time limit and a
+/// cancel flag. The calling thread waits without the GIL and checks Python's signals every
+/// [`SIGNAL_POLL`]: on Ctrl-C it sets the flag, waits for the work to stop (every long loop
+/// polls the flag) and raises `KeyboardInterrupt`.
+pub fn run_stoppable<T: Send>(
+    py: Python<'_>,
+    time_limit: Option<f64>,
+    work: impl FnOnce(&Termination) -> multigoal_core::Result<T> + Send,
+) -> PyResult<T> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let stop = Termination::within_seconds(time_limit).with_cancel(flag.clone());
+    std::thread::scope(|scope| {
+        let (tx, mut rx) = std::sync::mpsc::channel();
+        let stop_ref = &stop;
+        scope.spawn(move || {
+            let _ = tx.send(catch_unwind(AssertUnwindSafe(|| work(stop_ref))));
+        });
+        loop {
+            // the receiver is moved in and out: it may be used by one thread at a time only
+            let (got, back) = py.detach(move || (rx.recv_timeout(SIGNAL_POLL), rx));
+            rx = back;
+            match got {
+                Ok(result) => return finish(py, result),
+                Err(std::sync::mpsc::RecvTimeoutError::Timeout) => {
+                    if let Err(interrupt) = py.check_signals() {
+                        flag.store(true, Ordering::Relaxed);
+                        // the work sees the flag within one poll of its loop; its result is dropped
+                        let _ = py.detach(move || rx.recv());
+                        return Err(interrupt);
+                    }
+                }
+                Err(std::sync::mpsc::RecvTimeoutError::Disconnected) => {
+                    return Err(make(
+                        py,
+                        "InternalError",
+                        "internal error in the planner core: the worker thread ended without a result",
+                        None,
+                    ));
+                }
+            }
+        }
+    })
+}
+
+type Caught<T> = std::thread::Result<multigoal_core::Result<T>>;
+
+fn finish<T>(py: Python<'_>, result: Caught<T>) -> PyResult<T> {
+    match result {
+        Ok(Ok(value)) => Ok(value),
+        Ok(Err(err)) => Err(to_pyerr(py, &err)),
+        Err(payload) => Err(panic_error(py, payload.as_ref())),
     }
 }

@@ -1,6 +1,6 @@
 //! Goal validation and random goals.
 
-use multigoal_core::goals::{random_goals as core_random_goals, validate_goals as core_validate_goals};
+use multigoal_core::problem::goals::{random_goals as core_random_goals, validate_goals as core_validate_goals};
 use numpy::{PyArray2, PyReadonlyArray2};
 use pyo3::prelude::*;
 

@@ -2,9 +2,10 @@
 
 use std::sync::Arc;
 
-use multigoal_core::collision::CollisionModel;
-use multigoal_core::grid::{OccupancyGrid, Point, DEFAULT_MAX_CELLS};
-use multigoal_core::search::components::{components, NOT_FREE};
+use multigoal_core::cell::Point;
+use multigoal_core::map::collision::CollisionModel;
+use multigoal_core::map::components::{components, NOT_FREE};
+use multigoal_core::map::grid::{OccupancyGrid, DEFAULT_MAX_CELLS};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 

@@ -29,6 +29,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(verify::check_plan, m)?)?;
     m.add_function(wrap_pyfunction!(verify::check_fleet, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_fleet, m)?)?;
-    m.add("DEFAULT_MAX_CELLS", multigoal_core::grid::DEFAULT_MAX_CELLS)?;
+    m.add("DEFAULT_MAX_CELLS", multigoal_core::map::grid::DEFAULT_MAX_CELLS)?;
     Ok(())
 }

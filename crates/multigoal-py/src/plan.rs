@@ -1,18 +1,19 @@
-//! `plan_tour`: the multi-goal pipeline; plans become plain dicts with numpy paths.
+//! `plan_tour`, `plan_fleet`, `order_tour`, `order_matrix`: problems built (and checked) by the
+//! core, run under a time limit and Ctrl-C; plans become plain dicts with numpy paths.
 
-use multigoal_core::ordering::{order_matrix as core_order_matrix, order_points};
-use multigoal_core::pipeline::plan_tour as core_plan_tour;
+use multigoal_core::order::{order_matrix as core_order_matrix, order_points};
+use multigoal_core::pipeline::fleet::plan_fleet_tours;
+use multigoal_core::pipeline::tour::plan_tour as core_plan_tour;
+use multigoal_core::problem::{FleetProblem, Starts, TourProblem};
 use multigoal_core::solution::{RobotPlan, Segment, TourPlan};
-use numpy::PyReadonlyArray2;
+use numpy::{PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::convert::{array_to_cells, array_to_points, points_to_array};
-use crate::errors::run;
+use crate::errors::run_stoppable;
 use crate::grid::PyCollisionModel;
 use crate::settings::{fleet_settings, tour_settings};
-use multigoal_core::fleet::{default_starts, plan_fleet_tours};
-use numpy::PyArrayMethods;
 
 /// Plans a closed single-robot tour through `goals` ((n, 2) int64) with the settings dict.
 #[pyfunction]
@@ -24,8 +25,9 @@ pub fn plan_tour<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let m = model.inner.clone();
     let cells = array_to_cells(&goals);
-    let parsed = tour_settings(settings)?;
-    let plan = run(py, move || core_plan_tour(&m, &cells, &parsed?))?;
+    let parsed = tour_settings(py, settings)?;
+    let plan =
+        run_stoppable(py, parsed.time_limit, move |stop| core_plan_tour(&TourProblem::new(m, cells, parsed)?, stop))?;
     plan_to_dict(py, &plan)
 }
 
@@ -38,8 +40,11 @@ pub fn order_tour(
     settings: &Bound<'_, PyDict>,
 ) -> PyResult<Vec<usize>> {
     let pts = array_to_points(&points);
-    let parsed = tour_settings(settings)?;
-    run(py, move || order_points(&pts, &parsed?))
+    let parsed = tour_settings(py, settings)?;
+    run_stoppable(py, parsed.time_limit, move |_stop| {
+        parsed.validate()?;
+        order_points(&pts, &parsed)
+    })
 }
 
 /// A closed tour from node 0 over a symmetric (n, n) float64 distance matrix.
@@ -52,8 +57,11 @@ pub fn order_matrix(
     let view = distances.as_array();
     let n = view.nrows();
     let d: Vec<f64> = view.iter().copied().collect();
-    let parsed = tour_settings(settings)?;
-    run(py, move || core_order_matrix(&d, n, &parsed?))
+    let parsed = tour_settings(py, settings)?;
+    run_stoppable(py, parsed.time_limit, move |_stop| {
+        parsed.validate()?;
+        core_order_matrix(&d, n, &parsed)
+    })
 }
 
 /// Plans a fleet through `goals` from `starts` ((m, 2) int64; empty: `robots` default
@@ -70,24 +78,22 @@ pub fn plan_fleet<'py>(
     let m = model.inner.clone();
     let cells = array_to_cells(&goals);
     let given = array_to_cells(&starts);
-    let parsed = fleet_settings(settings)?;
-    let (plan, starts) = run(py, move || {
-        let settings = parsed?;
-        let starts = if given.is_empty() {
-            default_starts(&m, &cells, robots, settings.radius, settings.tour.seed)?
-        } else {
-            given
-        };
-        Ok((plan_fleet_tours(&m, &cells, &starts, &settings)?, starts))
+    let parsed = fleet_settings(py, settings)?;
+    let (plan, starts, radius) = run_stoppable(py, parsed.tour.time_limit, move |stop| {
+        let starts = if given.is_empty() { Starts::Random(robots) } else { Starts::Given(given) };
+        let problem = FleetProblem::new(m, cells, starts, parsed)?;
+        Ok((plan_fleet_tours(&problem, stop)?, problem.starts().to_vec(), problem.radius()))
     })?;
     let out = plan_to_dict(py, &plan)?;
     out.set_item("starts", crate::convert::cells_to_array(py, &starts)?)?;
+    out.set_item("robot_radius", radius)?;
     Ok(out)
 }
 
 fn plan_to_dict<'py>(py: Python<'py>, plan: &TourPlan) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     out.set_item("status", plan.status.name())?;
+    out.set_item("stopped", plan.stopped.map(multigoal_core::termination::Stop::name))?;
     out.set_item("length", plan.length)?;
     let robots = PyList::empty(py);
     for r in &plan.robots {
@@ -134,6 +140,7 @@ pub fn segment_to_dict<'py>(py: Python<'py>, s: &Segment) -> PyResult<Bound<'py,
     out.set_item("planner", &s.planner)?;
     out.set_item("status", s.status.name())?;
     out.set_item("message", &s.message)?;
+    out.set_item("reason", s.failure.as_ref().map(multigoal_core::solution::Failure::code))?;
     match &s.initial_path {
         Some(p) => out.set_item("initial_path", points_to_array(py, p)?)?,
         None => out.set_item("initial_path", py.None())?,

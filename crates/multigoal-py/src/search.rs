@@ -1,9 +1,9 @@
 //! `find_path`: one point-to-point query with any planner and enhancement.
 
-use multigoal_core::goals::validate_point;
-use multigoal_core::grid::Cell;
-use multigoal_core::segment::SegmentPlanners;
-use multigoal_core::solution::Timings;
+use multigoal_core::cell::Cell;
+use multigoal_core::pipeline::tour::find_path as core_find_path;
+use multigoal_core::problem::PointQuery;
+use multigoal_core::termination::Termination;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -23,16 +23,11 @@ pub fn find_path<'py>(
     settings: &Bound<'py, PyDict>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let m = model.inner.clone();
-    let parsed = tour_settings(settings)?;
-    let goals = [Cell::new(start.0, start.1), Cell::new(goal.0, goal.1)];
+    let parsed = tour_settings(py, settings)?;
+    let (a, b) = (Cell::new(start.0, start.1), Cell::new(goal.0, goal.1));
     let segment = run(py, move || {
-        let settings = parsed?;
-        validate_point(&m, "start", goals[0])?;
-        validate_point(&m, "goal", goals[1])?;
-        let mut timings = Timings::default();
-        let mut segment = SegmentPlanners::new(&m).segment(&settings, &goals, 0, 1, &mut timings);
-        segment.to_goal = None;
-        Ok(segment)
+        let stop = Termination::within_seconds(parsed.time_limit);
+        Ok(core_find_path(&PointQuery::new(m, a, b, parsed)?, &stop))
     })?;
     segment_to_dict(py, &segment)
 }

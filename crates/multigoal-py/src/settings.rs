@@ -1,86 +1,64 @@
-//! Planner settings from a Python dict (keys as in the plan file's `settings`).
+//! Options from a Python dict (keys as in the options table, `multigoal_core::options`): each
+//! value is converted to a core value and checked by the core, which owns every range.
 
-use multigoal_core::ordering::{Distance, Order};
-use multigoal_core::pipeline::{parse_potential, Enhance, Planner, TourSettings};
-use multigoal_core::search::exact::ExactSettings;
-use multigoal_core::tour::ga::GaSettings;
+use multigoal_core::options::Value;
+use multigoal_core::settings::{FleetSettings, TourSettings};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
+use pyo3::types::{PyBool, PyDict, PyFloat, PyInt, PyString};
 
-fn get<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str, default: T) -> PyResult<T> {
-    match d.get_item(key)? {
-        Some(v) if !v.is_none() => v.extract::<T>().map_err(Into::into),
-        _ => Ok(default),
+use crate::errors::to_pyerr;
+
+/// A Python value as a core option value; `None` for Python's `None` (the default applies).
+fn value(v: &Bound<'_, PyAny>) -> Option<Value> {
+    if v.is_none() {
+        return None;
+    }
+    if v.is_instance_of::<PyBool>() || v.get_type().name().is_ok_and(|n| n == "bool" || n == "bool_") {
+        return Some(Value::Bool(v.is_truthy().unwrap_or(false)));
+    }
+    if v.is_instance_of::<PyString>() {
+        return Some(Value::Text(v.extract::<String>().unwrap_or_default()));
+    }
+    if v.is_instance_of::<PyInt>() || v.hasattr("__index__").unwrap_or(false) && !v.is_instance_of::<PyFloat>() {
+        return Some(match v.extract::<i128>() {
+            Ok(i) => Value::Int(i),
+            Err(_) => Value::Float(if v.gt(0).unwrap_or(false) { f64::INFINITY } else { f64::NEG_INFINITY }),
+        });
+    }
+    match v.extract::<f64>() {
+        Ok(f) => Some(Value::Float(f)),
+        Err(_) => Some(Value::Text(format!("<{}>", v.get_type().name().map(|n| n.to_string()).unwrap_or_default()))),
     }
 }
 
-/// Reads the settings; missing keys take the paper's defaults. Errors of unknown names come
-/// back as core errors so that they map onto `InvalidParameterError` like every other.
-pub fn tour_settings(d: &Bound<'_, PyDict>) -> PyResult<multigoal_core::Result<TourSettings>> {
-    let base = TourSettings::default();
-    let ga = GaSettings {
-        population: get(d, "ga_population", base.ga.population)?,
-        generations: get(d, "ga_generations", base.ga.generations)?,
-        stall: get(d, "ga_stall", base.ga.stall)?,
-        tournament: get(d, "ga_tournament", base.ga.tournament)?,
-        elitism: get(d, "ga_elitism", base.ga.elitism)?,
-        crossover_rate: get(d, "ga_crossover", base.ga.crossover_rate)?,
-        mutation_rate: get(d, "ga_mutation", base.ga.mutation_rate)?,
-    };
-    let order = get(d, "order", "ga".to_string())?;
-    let distance = get(d, "distance", "euclidean".to_string())?;
-    let exact_order_limit = get(d, "exact_limit", base.exact_order_limit)?;
-    let local_search = multigoal_core::tour::local_search::LocalSearchSettings {
-        time_limit_ms: get(d, "best_time_limit_ms", base.local_search.time_limit_ms)?,
-        ..base.local_search
-    };
-    let planner = get(d, "planner", "bnm".to_string())?;
-    let enhance = get(d, "enhance", "pem".to_string())?;
-    let potential = get(d, "potential", "paper".to_string())?;
-    let weight = get(d, "potential_weight", 0.5)?;
-    let fallback = get(d, "fallback", "astar".to_string())?;
-    let seed = get(d, "seed", 0u64)?;
-    let exact = ExactSettings { time_limit_ms: get(d, "exact_time_limit_ms", base.exact.time_limit_ms)?, ..base.exact };
-    Ok((|| {
-        Ok(TourSettings {
-            order: Order::parse(&order)?,
-            distance: Distance::parse(&distance)?,
-            exact_order_limit,
-            local_search,
-            planner: Planner::parse(&planner)?,
-            enhance: Enhance::parse(&enhance)?,
-            potential: parse_potential(&potential, weight)?,
-            fallback: if fallback == "none" { None } else { Some(Planner::parse(&fallback)?) },
-            ga,
-            exact,
-            seed,
-        })
-    })())
+fn pairs(d: &Bound<'_, PyDict>) -> PyResult<Vec<(String, Value)>> {
+    let mut out = Vec::with_capacity(d.len());
+    for (k, v) in d.iter() {
+        let key: String = k.extract()?;
+        if let Some(v) = value(&v) {
+            out.push((key, v));
+        }
+    }
+    Ok(out)
+}
+
+/// The core error as the Python exception, with the offending value attached as `value`.
+fn error(py: Python<'_>, d: &Bound<'_, PyDict>, err: &multigoal_core::PlanError) -> PyErr {
+    let e = to_pyerr(py, err);
+    if let multigoal_core::PlanError::InvalidParameter { name, .. } = err {
+        if let Ok(Some(v)) = d.get_item(*name) {
+            let _ = e.value(py).setattr("value", v);
+        }
+    }
+    e
+}
+
+/// Tour settings from the dict; missing keys take the defaults of the options table.
+pub fn tour_settings(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<TourSettings> {
+    TourSettings::from_options(&pairs(d)?).map_err(|e| error(py, d, &e))
 }
 
 /// Fleet settings: the tour settings plus `mode`, `objective`, `open`, `robot_radius`.
-pub fn fleet_settings(d: &Bound<'_, PyDict>) -> PyResult<multigoal_core::Result<multigoal_core::fleet::FleetSettings>> {
-    use multigoal_core::fleet::{prioritized::FleetBudget, FleetMode, FleetSettings};
-    use multigoal_core::tour::allocate::Objective;
-    let tour = tour_settings(d)?;
-    let mode = get(d, "mode", "visit-all".to_string())?;
-    let objective = get(d, "objective", "makespan".to_string())?;
-    let open = get(d, "open", false)?;
-    let radius: f64 = get(d, "robot_radius", 0.5)?;
-    Ok((|| {
-        if !(radius.is_finite() && radius > 0.0) {
-            return Err(multigoal_core::PlanError::InvalidParameter {
-                name: "robot_radius",
-                message: format!("{radius:?} (must be a positive number of cells)"),
-            });
-        }
-        Ok(FleetSettings {
-            mode: FleetMode::parse(&mode)?,
-            objective: Objective::parse(&objective)?,
-            open,
-            radius,
-            tour: tour?,
-            budget: FleetBudget::default(),
-        })
-    })())
+pub fn fleet_settings(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<FleetSettings> {
+    FleetSettings::from_options(&pairs(d)?).map_err(|e| error(py, d, &e))
 }

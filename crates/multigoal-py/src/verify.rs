@@ -1,9 +1,9 @@
 //! `check_plan`: the independent checker, over a plan given as plain dicts.
 
-use multigoal_core::grid::Point;
+use multigoal_core::cell::Point;
 use multigoal_core::solution::{PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
-use multigoal_core::verify::check_plan as core_check_plan;
-use multigoal_core::verify_fleet::{check_fleet as core_check_fleet, FleetTrajectory, TimedPoint};
+use multigoal_core::verify::fleet::{check_fleet as core_check_fleet, FleetTrajectory, TimedPoint};
+use multigoal_core::verify::plan::check_plan as core_check_plan;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
@@ -46,6 +46,7 @@ fn segment(d: &Bound<'_, PyDict>) -> PyResult<Segment> {
         path: array_to_points(&path),
         length: item(d, "length")?,
         optimal_length: None,
+        failure: None,
     })
 }
 
@@ -78,6 +79,7 @@ pub fn check_plan<'py>(
     let robots: Bound<'_, PyList> = item(plan, "robots")?;
     let robots = robots.iter().map(|r| robot(r.cast::<PyDict>()?)).collect::<PyResult<Vec<_>>>()?;
     let tour = TourPlan {
+        stopped: None,
         status: PlanStatus::Ok,
         goals: array_to_cells(&goals),
         robots,

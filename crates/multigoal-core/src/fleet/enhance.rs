@@ -5,7 +5,7 @@
 //! Speeds never rise: the shortcut is not longer than the moves it replaces, in the same time.
 
 use super::reservations::{Reservations, Waypoint};
-use crate::collision::CollisionModel;
+use crate::map::collision::CollisionModel;
 
 /// The enhanced leg of `robot` (a subsequence of `leg` with the same times).
 pub fn enhance_leg(model: &CollisionModel, res: &Reservations, robot: usize, leg: &[Waypoint]) -> Vec<Waypoint> {

@@ -6,11 +6,11 @@
 
 use std::collections::{BinaryHeap, HashSet};
 
-use super::prioritized::RobotTask;
 use super::reservations::{Reservations, Waypoint};
-use crate::collision::CollisionModel;
-use crate::grid::{Cell, Point};
-use crate::search::octile;
+use super::task::RobotTask;
+use crate::cell::octile;
+use crate::cell::{Cell, Point};
+use crate::map::collision::CollisionModel;
 
 const STEP: f64 = std::f64::consts::SQRT_2;
 

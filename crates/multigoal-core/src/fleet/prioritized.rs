@@ -5,58 +5,10 @@
 
 use super::reservations::{Reservations, Waypoint};
 use super::spacetime::{plan_leg, Leg, Space};
-use crate::collision::CollisionModel;
-use crate::grid::Cell;
-
-/// What one robot must do: visit `targets` in order from `start` (the last target is where it
-/// parks), optionally along guide paths (one per leg).
-#[derive(Debug, Clone)]
-pub struct RobotTask {
-    /// Start cell.
-    pub start: Cell,
-    /// Cells to reach in order.
-    pub targets: Vec<Cell>,
-    /// Per leg, a path to follow first (waiting and backing up as needed), if any.
-    pub guides: Vec<Option<Vec<Cell>>>,
-}
-
-/// The timed legs of one robot, or why it could not be planned.
-#[derive(Debug, Clone)]
-pub struct Schedule {
-    /// Timed waypoints per leg (the first point of leg k+1 is the last of leg k).
-    pub legs: Vec<Vec<Waypoint>>,
-    /// Per leg: whether its guide path was followed (false: planned on the whole grid).
-    pub guided: Vec<bool>,
-    /// Why the robot stays at its start, if it could not be planned.
-    pub failure: Option<String>,
-}
-
-/// Budgets of the fleet planner.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FleetBudget {
-    /// Expansions of one leg search on the whole grid.
-    pub leg_expansions: usize,
-    /// Expansions of one guided leg search before the grid search takes over.
-    pub guide_expansions: usize,
-    /// Priority orders tried.
-    pub attempts: usize,
-    /// Joint searches of the fallback, in all.
-    pub joint_searches: usize,
-    /// Expansions of one joint search.
-    pub joint_expansions: usize,
-}
-
-impl Default for FleetBudget {
-    fn default() -> Self {
-        Self {
-            leg_expansions: 30_000,
-            guide_expansions: 2_000,
-            attempts: 6,
-            joint_searches: 4,
-            joint_expansions: 20_000,
-        }
-    }
-}
+pub use super::task::{RobotTask, Schedule};
+use crate::cell::Cell;
+use crate::map::collision::CollisionModel;
+use crate::settings::FleetBudget;
 
 fn plan_robot(
     model: &CollisionModel,
@@ -105,7 +57,7 @@ pub fn flatten(start: Cell, legs: &[Vec<Waypoint>]) -> Vec<Waypoint> {
 fn blockers(
     model: &CollisionModel,
     res: &Reservations,
-    waiting: &[(usize, crate::grid::Point)],
+    waiting: &[(usize, crate::cell::Point)],
     task: &RobotTask,
     robot: usize,
     radius: f64,
@@ -119,7 +71,9 @@ fn blockers(
         .iter()
         .filter(|&&(other, p)| {
             other != robot
-                && route.windows(2).any(|w| crate::geometry::point_segment_distance(p, w[0].p, w[1].p) < 2.0 * radius)
+                && route
+                    .windows(2)
+                    .any(|w| crate::map::geometry::point_segment_distance(p, w[0].p, w[1].p) < 2.0 * radius)
         })
         .map(|&(other, _)| other)
         .collect()

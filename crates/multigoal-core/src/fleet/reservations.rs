@@ -5,7 +5,8 @@
 //! which some reserved robot is near it, so a test looks only at robots that can be close.
 //! (The independent checker in `verify_fleet` shares none of this.)
 
-use crate::grid::{OccupancyGrid, Point};
+use crate::cell::Point;
+use crate::map::grid::OccupancyGrid;
 
 /// A timed position.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -137,7 +138,7 @@ impl Reservations {
             if Some(robot) == ignore {
                 continue;
             }
-            let d = crate::geometry::point_segment_distance(p, a, b);
+            let d = crate::map::geometry::point_segment_distance(p, a, b);
             if d < min_sep {
                 return false;
             }

@@ -6,9 +6,9 @@ use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 
 use super::reservations::{Reservations, Waypoint};
-use crate::collision::CollisionModel;
-use crate::grid::{Cell, Point};
-use crate::search::octile;
+use crate::cell::octile;
+use crate::cell::{Cell, Point};
+use crate::map::collision::CollisionModel;
 
 /// Step of the wait grid: waits end on multiples of it.
 pub const WAIT: f64 = 0.5;

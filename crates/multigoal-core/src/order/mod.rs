@@ -1,0 +1,100 @@
+//! Stage 3, ordering: which goal to visit next (and, for fleets, which robot visits it). A tour is a permutation of goal indices that starts
+//! at goal 0 and returns to it.
+
+pub mod allocate;
+pub mod ga;
+pub mod geodesic;
+pub mod held_karp;
+pub mod local_search;
+pub mod nearest;
+
+use crate::cell::{Cell, Point};
+use crate::error::Result;
+use crate::map::collision::CollisionModel;
+use crate::options::{Distance, Order};
+use crate::order::ga::ga_tour;
+use crate::order::geodesic::geodesic_matrix;
+use crate::order::held_karp::held_karp;
+use crate::order::local_search::improve_tour;
+use crate::order::nearest::nearest_neighbour;
+use crate::settings::LocalSearchSettings;
+use crate::settings::TourSettings;
+
+/// Row-major n x n straight-line distances between points.
+pub fn euclidean_matrix(points: &[Point]) -> Vec<f64> {
+    let n = points.len();
+    (0..n * n).map(|k| points[k / n].distance(points[k % n])).collect()
+}
+
+/// The distance matrix of the goals under `distance`.
+pub fn distance_matrix(model: &CollisionModel, goals: &[Cell], distance: Distance) -> Vec<f64> {
+    match distance {
+        Distance::Euclidean => euclidean_matrix(&goals.iter().map(|g| g.centre()).collect::<Vec<_>>()),
+        Distance::Geodesic => geodesic_matrix(model, goals),
+    }
+}
+
+/// The closed tour from goal 0 over a row-major n x n distance matrix.
+///
+/// # Errors
+/// Invalid settings, or more goals than `exact` accepts.
+pub fn order_matrix(d: &[f64], n: usize, settings: &TourSettings) -> Result<Vec<usize>> {
+    let dist = |a: usize, b: usize| d[a * n + b];
+    match settings.order {
+        Order::Given => Ok((0..n).collect()),
+        Order::Nearest => Ok(nearest_neighbour(n, dist)),
+        Order::Ga => ga_tour(n, &dist, &settings.ga, settings.seed),
+        Order::Exact => held_karp(d, n, settings.exact_order_limit),
+        Order::Best => {
+            let ls = LocalSearchSettings { seed: settings.seed, ..settings.local_search };
+            improve_tour(d, n, &ls)
+        }
+    }
+}
+
+/// The closed tour from point 0 over arbitrary points on straight-line distances.
+///
+/// # Errors
+/// As [`order_matrix`].
+pub fn order_points(points: &[Point], settings: &TourSettings) -> Result<Vec<usize>> {
+    crate::problem::goals::check_goal_count(points.len())?;
+    order_matrix(&euclidean_matrix(points), points.len(), settings)
+}
+
+/// Length of the closed tour `order` under the distance `dist`.
+pub fn tour_length(order: &[usize], dist: impl Fn(usize, usize) -> f64) -> f64 {
+    if order.len() < 2 {
+        return 0.0;
+    }
+    let closing = dist(order[order.len() - 1], order[0]);
+    order.windows(2).map(|w| dist(w[0], w[1])).sum::<f64>() + closing
+}
+
+/// Test helpers shared by the ordering modules.
+#[cfg(test)]
+pub(crate) mod testing {
+    /// The optimal closed-tour length from goal 0 over a row-major `n` x `n` matrix, by
+    /// enumerating every order (small `n` only).
+    pub fn brute_force(d: &[f64], n: usize) -> f64 {
+        fn permute(rest: &mut [usize], k: usize, d: &[f64], n: usize, best: &mut f64) {
+            if k == rest.len() {
+                let mut t = vec![0];
+                t.extend_from_slice(rest);
+                *best = best.min(super::tour_length(&t, |a, b| d[a * n + b]));
+                return;
+            }
+            for i in k..rest.len() {
+                rest.swap(k, i);
+                permute(rest, k + 1, d, n, best);
+                rest.swap(k, i);
+            }
+        }
+        if n < 2 {
+            return 0.0;
+        }
+        let mut rest: Vec<usize> = (1..n).collect();
+        let mut best = f64::INFINITY;
+        permute(&mut rest, 0, d, n, &mut best);
+        best
+    }
+}

@@ -1,0 +1,5 @@
+//! The orchestrator: the only module that knows every stage.
+
+pub mod fleet;
+pub mod segment;
+pub mod tour;

@@ -1,0 +1,51 @@
+//! The single-robot pipeline: order the goals, plan each segment, enhance, assemble.
+
+use std::time::Instant;
+
+use crate::cell::total;
+use crate::error::Result;
+use crate::order::{distance_matrix, order_matrix};
+use crate::pipeline::segment::plan_segment;
+use crate::problem::{PointQuery, TourProblem};
+use crate::segment::planners::SegmentPlanners;
+use crate::solution::{elapsed_ms, PlanStatus, RobotPlan, Segment, Timings, TourPlan};
+use crate::termination::Termination;
+
+/// Plans a closed tour for one robot that starts at the first goal of the tour, visits every
+/// goal once and returns. A segment that cannot be planned is kept with status `failed`; the
+/// others stay. When `stop` ends the run, the segments not yet planned fail with that reason
+/// and [`TourPlan::stopped`] says why.
+///
+/// # Errors
+/// Settings the ordering refuses (more goals than `exact_limit`).
+pub fn plan_tour(problem: &TourProblem, stop: &Termination) -> Result<TourPlan> {
+    let t0 = Instant::now();
+    let (model, goals, settings) = (problem.model(), problem.goals(), problem.settings());
+    let t_distances = Instant::now();
+    let d = distance_matrix(model, goals, settings.distance);
+    let distances_ms = elapsed_ms(t_distances);
+    let t_order = Instant::now();
+    let order = order_matrix(&d, goals.len(), settings)?;
+    let mut timings = Timings { distances_ms, order_ms: elapsed_ms(t_order), ..Timings::default() };
+    let mut planners = SegmentPlanners::new(model);
+    let mut segments = Vec::with_capacity(order.len());
+    for (k, &from) in order.iter().enumerate() {
+        let to = order[(k + 1) % order.len()];
+        segments.push(plan_segment(&mut planners, settings, goals, (from, to), &mut timings, stop));
+    }
+    let length = total(segments.iter().map(|s| s.length));
+    let status = PlanStatus::from_segments(&segments);
+    let robot = RobotPlan { id: 0, start: goals[order[0]].centre(), tour: order, segments, length, trajectory: None };
+    timings.total_ms = elapsed_ms(t0);
+    Ok(TourPlan { status, goals: goals.to_vec(), robots: vec![robot], length, timings, stopped: stop.reason() })
+}
+
+/// The path of a point-to-point query (planner, fallback, enhancement), as one segment.
+pub fn find_path(query: &PointQuery, stop: &Termination) -> Segment {
+    let (a, b) = query.ends();
+    let mut planners = SegmentPlanners::new(query.model());
+    let mut timings = Timings::default();
+    let mut segment = plan_segment(&mut planners, query.settings(), &[a, b], (0, 1), &mut timings, stop);
+    segment.to_goal = None;
+    segment
+}

@@ -1,0 +1,383 @@
+//! The exact Euclidean shortest path for a point that keeps clearance c from every obstacle
+//! square (a disk robot of radius c): straight segments tangent to arcs of radius c around
+//! convex obstacle corners, found by A* over the tangent visibility graph.
+//!
+//! The graph is generated lazily: from a wrap around a corner (or the start) every candidate
+//! tangent to another corner (or the goal) is pushed with its geometric cost, and its
+//! collision test (the exact segment test of the collision model, and the arc drawn as a
+//! polyline that stays outside the circle) runs only when the entry is popped. Costs are exact
+//! and the straight-line heuristic is consistent, so the first goal entry popped is optimal.
+//! An upper bound from any valid path (Theta*) prunes every corner outside the ellipse it
+//! defines. At c = 0 the circles shrink to the corners and the graph is the classic visibility
+//! graph; pinch points (two blocked cells touching diagonally) are not passages.
+
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashSet};
+use std::time::Instant;
+
+use super::tangent::{
+    arc_polyline, circle_to_circle, circle_to_point, convex_corners, in_window, point_to_circle, touch_point, turn,
+    Corner,
+};
+use super::theta::theta_star;
+use super::SearchStatus;
+use crate::cell::{polyline_length, Cell, Point};
+use crate::map::collision::CollisionModel;
+use crate::settings::ExactSettings;
+
+/// Outcome of an exact query.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ExactStatus {
+    /// The shortest path was found.
+    Found,
+    /// Start and goal are not connected in the free space.
+    NoPath,
+    /// The time limit was hit.
+    Timeout,
+}
+
+/// An exact shortest path.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ExactPath {
+    /// Outcome.
+    pub status: ExactStatus,
+    /// The path as a polyline; arcs are drawn by pieces tangent to them from outside, so
+    /// every piece keeps the clearance.
+    pub points: Vec<Point>,
+    /// The exact length (straight segments plus true arcs).
+    pub length: f64,
+    /// Entries popped from the queue.
+    pub expanded: usize,
+}
+
+const START: usize = usize::MAX;
+const GOAL: usize = usize::MAX - 1;
+
+/// One queue entry: arrival at `node` with orientation `o` along direction `psi`.
+#[derive(Debug, Clone, Copy)]
+struct Entry {
+    node: usize,
+    o: f64,
+    psi: f64,
+    turn_at_parent: f64,
+    g: f64,
+    parent: usize,
+}
+
+#[derive(Clone, Copy, PartialEq)]
+struct Queued {
+    f: f64,
+    id: usize,
+}
+
+impl Eq for Queued {}
+
+impl Ord for Queued {
+    fn cmp(&self, other: &Self) -> Ordering {
+        other.f.total_cmp(&self.f).then(other.id.cmp(&self.id))
+    }
+}
+
+impl PartialOrd for Queued {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+
+/// The search of one query.
+struct Search<'a> {
+    model: &'a CollisionModel,
+    corners: Vec<Corner>,
+    c: f64,
+    start: Point,
+    goal: Point,
+    bound: f64,
+    settings: ExactSettings,
+    entries: Vec<Entry>,
+    open: BinaryHeap<Queued>,
+}
+
+impl Search<'_> {
+    fn at(&self, node: usize) -> Point {
+        match node {
+            START => self.start,
+            GOAL => self.goal,
+            k => self.corners[k].at,
+        }
+    }
+
+    /// Where entry `e` touches its node when it arrives (the start and goal are points).
+    fn arrival_point(&self, e: &Entry) -> Point {
+        if e.node >= GOAL {
+            self.at(e.node)
+        } else {
+            touch_point(self.at(e.node), self.c, e.o, e.psi)
+        }
+    }
+
+    fn push(&mut self, entry: Entry, arrival: Point) {
+        let f = entry.g + arrival.distance(self.goal);
+        if f <= self.bound + 1e-9 {
+            self.entries.push(entry);
+            self.open.push(Queued { f, id: self.entries.len() - 1 });
+        }
+    }
+
+    /// A tangent leaving `from` (direction ψ, length `len`) is usable if it fits the window
+    /// and turn at `from`; returns the turn made there.
+    fn leave_turn(&self, from: &Entry, psi: f64) -> Option<f64> {
+        if from.node == START {
+            return Some(0.0);
+        }
+        let corner = &self.corners[from.node];
+        if !in_window(corner, from.o, psi) {
+            return None;
+        }
+        turn(from.o, from.psi, psi)
+    }
+
+    fn expand(&mut self, id: usize) {
+        let from = self.entries[id];
+        let here = self.at(from.node);
+        let goal_tangent = if from.node == START {
+            Some(((self.goal.y - here.y).atan2(self.goal.x - here.x), here.distance(self.goal)))
+        } else {
+            circle_to_point(here, from.o, self.goal, self.c)
+        };
+        if let Some((psi, len)) = goal_tangent {
+            if let Some(t) = self.leave_turn(&from, psi) {
+                let e = Entry { node: GOAL, o: 0.0, psi, turn_at_parent: t, g: from.g + self.c * t + len, parent: id };
+                self.push(e, self.goal);
+            }
+        }
+        for k in 0..self.corners.len() {
+            if k == from.node {
+                continue;
+            }
+            let target = self.corners[k];
+            for o in [1.0, -1.0] {
+                let tangent = if from.node == START {
+                    point_to_circle(here, target.at, o, self.c)
+                } else {
+                    circle_to_circle(here, from.o, target.at, o, self.c)
+                };
+                let Some((psi, len)) = tangent else { continue };
+                if !in_window(&target, o, psi) {
+                    continue;
+                }
+                let Some(t) = self.leave_turn(&from, psi) else { continue };
+                let e = Entry { node: k, o, psi, turn_at_parent: t, g: from.g + self.c * t + len, parent: id };
+                self.push(e, touch_point(target.at, self.c, o, psi));
+            }
+        }
+    }
+
+    /// The polyline from the parent's arrival point around its arc to `e`'s arrival point.
+    fn leg(&self, e: &Entry) -> Vec<Point> {
+        let p = &self.entries[e.parent];
+        let mut pts = if p.node == START {
+            vec![self.start]
+        } else {
+            arc_polyline(self.at(p.node), self.c, p.o, p.psi, e.turn_at_parent, self.settings.arc_step)
+        };
+        pts.push(self.arrival_point(e));
+        pts
+    }
+
+    /// The deferred collision test of an entry's leg.
+    fn leg_is_free(&self, e: &Entry) -> bool {
+        self.leg(e).windows(2).all(|w| self.model.is_free_segment(w[0], w[1]))
+    }
+
+    fn path_of(&self, id: usize) -> Vec<Point> {
+        let mut chain = vec![id];
+        while self.entries[*chain.last().unwrap_or(&0)].node != START {
+            let last = *chain.last().unwrap_or(&0);
+            chain.push(self.entries[last].parent);
+        }
+        chain.reverse();
+        let mut pts = vec![self.start];
+        for &k in &chain[1..] {
+            let leg = self.leg(&self.entries[k]);
+            pts.extend_from_slice(&leg[1..]);
+        }
+        pts.dedup_by(|a, b| a.distance(*b) < 1e-12);
+        pts
+    }
+
+    fn run(&mut self) -> ExactPath {
+        let t0 = Instant::now();
+        self.entries.push(Entry { node: START, o: 0.0, psi: 0.0, turn_at_parent: 0.0, g: 0.0, parent: 0 });
+        self.open.push(Queued { f: self.start.distance(self.goal), id: 0 });
+        let mut closed: HashSet<(usize, i8, usize, i8)> = HashSet::new();
+        let mut expanded = 0usize;
+        while let Some(Queued { id, .. }) = self.open.pop() {
+            expanded += 1;
+            if expanded % 64 == 0 && t0.elapsed().as_secs_f64() * 1e3 > self.settings.time_limit_ms {
+                return ExactPath { status: ExactStatus::Timeout, points: vec![], length: f64::INFINITY, expanded };
+            }
+            let e = self.entries[id];
+            if id != 0 && !self.leg_is_free(&e) {
+                continue;
+            }
+            if e.node == GOAL {
+                return ExactPath { status: ExactStatus::Found, points: self.path_of(id), length: e.g, expanded };
+            }
+            let p = if id == 0 { START } else { self.entries[e.parent].node };
+            let po = if id == 0 { 0 } else { self.entries[e.parent].o as i8 };
+            if !closed.insert((e.node, e.o as i8, p, po)) {
+                continue;
+            }
+            self.expand(id);
+        }
+        ExactPath { status: ExactStatus::NoPath, points: vec![], length: f64::INFINITY, expanded }
+    }
+}
+
+/// The exact shortest path between the centres of two free cells. Its corners come from
+/// `corners` (see [`convex_corners`]; pass them in to reuse them over many queries).
+pub fn exact_path_with(
+    model: &CollisionModel,
+    corners: &[Corner],
+    start: Cell,
+    goal: Cell,
+    settings: &ExactSettings,
+) -> ExactPath {
+    let none = |status| ExactPath { status, points: vec![], length: f64::INFINITY, expanded: 0 };
+    if !model.is_free_cell(start) || !model.is_free_cell(goal) {
+        return none(ExactStatus::NoPath);
+    }
+    let (s, t) = (start.centre(), goal.centre());
+    if start == goal {
+        return ExactPath { status: ExactStatus::Found, points: vec![s], length: 0.0, expanded: 0 };
+    }
+    let c = model.clearance();
+    let reference = theta_star(model, start, goal);
+    let bound = if reference.status == SearchStatus::Found { reference.length } else { f64::INFINITY };
+    // Only corners inside the ellipse of the bound can be on a path that is not longer.
+    let kept: Vec<Corner> =
+        corners.iter().copied().filter(|k| s.distance(k.at) + k.at.distance(t) <= bound + 2.0 * c + 1e-9).collect();
+    let mut search = Search {
+        model,
+        corners: kept,
+        c,
+        start: s,
+        goal: t,
+        bound,
+        settings: *settings,
+        entries: Vec::new(),
+        open: BinaryHeap::new(),
+    };
+    let found = search.run();
+    if found.status == ExactStatus::Found {
+        debug_assert!((polyline_length(&found.points) - found.length) >= -1e-6);
+    }
+    found
+}
+
+/// [`exact_path_with`] with the corners of the model's grid.
+pub fn exact_path(model: &CollisionModel, start: Cell, goal: Cell, settings: &ExactSettings) -> ExactPath {
+    exact_path_with(model, &convex_corners(model.grid()), start, goal, settings)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::map::grid::OccupancyGrid;
+    use crate::segment::astar::astar;
+    use proptest::prelude::*;
+    use std::f64::consts::PI;
+    use std::sync::Arc;
+
+    fn solve(rows: &[&str], c: f64, a: (i64, i64), b: (i64, i64)) -> (ExactPath, CollisionModel) {
+        let grid = Arc::new(OccupancyGrid::from_rows(rows).unwrap());
+        let model = CollisionModel::new(grid, c).unwrap();
+        let p = exact_path(&model, Cell::new(a.0, a.1), Cell::new(b.0, b.1), &ExactSettings::default());
+        (p, model)
+    }
+
+    /// One blocked cell between two points on its axis: the path wraps one side: two tangents
+    /// and an arc around each of the two corners it passes.
+    #[test]
+    fn around_one_square() {
+        let rows = [".......", ".......", "...@...", ".......", "......."];
+        for c in [0.0, 0.25, 0.5] {
+            let (p, model) = solve(&rows, c, (0, 2), (6, 2));
+            assert_eq!(p.status, ExactStatus::Found);
+            // by symmetry: start (0,2) -> tangent to circle at corner (2.5, 1.5) -> straight
+            // along the offset edge to (3.5, 1.5) -> tangent to (6, 2)
+            let d = ((2.5f64).powi(2) + 0.25).sqrt();
+            let tangent = (d * d - c * c).sqrt();
+            let wrap = (0.5f64 / 2.5).atan() + (c / d).asin(); // turn at each corner
+            let expect = 2.0 * tangent + 1.0 + 2.0 * c * wrap;
+            assert!((p.length - expect).abs() < 1e-9, "c={c}: {} vs {expect}", p.length);
+            for w in p.points.windows(2) {
+                assert!(model.is_free_segment(w[0], w[1]));
+            }
+            assert!(polyline_length(&p.points) >= p.length - 1e-9);
+        }
+    }
+
+    #[test]
+    fn straight_corridor() {
+        let rows = ["@@@@@@@@", "........", "@@@@@@@@"];
+        let (p, _) = solve(&rows, 0.5, (0, 1), (7, 1));
+        assert_eq!(p.points.len(), 2);
+        assert!((p.length - 7.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn no_path_and_pinch() {
+        let (p, _) = solve(&[".@.", ".@.", ".@."], 0.5, (0, 0), (2, 2));
+        assert_eq!(p.status, ExactStatus::NoPath);
+        let (p, _) = solve(&[".@", "@."], 0.0, (0, 0), (1, 1));
+        assert_eq!(p.status, ExactStatus::NoPath);
+    }
+
+    #[test]
+    fn quarter_turn_arc_length() {
+        // An L corridor: the path wraps the inner corner by 90 degrees... with c = 0.5 the
+        // corridor is one cell wide, so the path goes along its centre line.
+        let rows = ["....", "@@@.", "@@@.", "@@@."];
+        let (p, model) = solve(&rows, 0.25, (0, 0), (3, 3));
+        assert_eq!(p.status, ExactStatus::Found);
+        // corner (2.5, 0.5): tangent from (0, 0) to the circle of radius 0.25, arc, tangent down
+        let d = (2.5f64.powi(2) + 0.25).sqrt();
+        let t1 = (d * d - 0.0625).sqrt();
+        let d2 = (0.25f64 + 2.5f64.powi(2)).sqrt();
+        let t2 = (d2 * d2 - 0.0625).sqrt();
+        // arrival passes on the side of smaller y, departure on the side of larger x: the
+        // direction turns with orientation +1
+        let in_dir = (0.5f64).atan2(2.5) - (0.25 / d).asin();
+        let out_dir = (2.5f64).atan2(0.5) + (0.25 / d2).asin();
+        let expect = t1 + t2 + 0.25 * (out_dir - in_dir);
+        assert!((p.length - expect).abs() < 1e-9, "{} vs {expect}", p.length);
+        assert!(out_dir - in_dir < PI / 2.0);
+        for w in p.points.windows(2) {
+            assert!(model.is_free_segment(w[0], w[1]));
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+        #[test]
+        fn exact_is_shortest_and_free(cells in proptest::collection::vec(proptest::bool::weighted(0.25), 144), s in 0usize..144, t in 0usize..144, c in prop_oneof![Just(0.0), Just(0.5), 0.1f64..0.5]) {
+            let grid = Arc::new(OccupancyGrid::new(12, 12, cells, 1000).unwrap());
+            let model = CollisionModel::new(grid.clone(), c).unwrap();
+            let (a, b) = (grid.cell(s), grid.cell(t));
+            let p = exact_path(&model, a, b, &ExactSettings::default());
+            let th = theta_star(&model, a, b);
+            let grid_path = astar(&model, a, b);
+            if grid_path.status == SearchStatus::Found {
+                prop_assert_eq!(p.status, ExactStatus::Found);
+                prop_assert!(p.length <= th.length + 1e-9);
+                prop_assert!(p.length >= a.centre().distance(b.centre()) - 1e-9);
+                for w in p.points.windows(2) {
+                    prop_assert!(model.is_free_segment(w[0], w[1]), "piece {:?} -> {:?}", w[0], w[1]);
+                }
+                prop_assert!(polyline_length(&p.points) >= p.length - 1e-9);
+                prop_assert!(polyline_length(&p.points) <= p.length * 1.01 + 1e-9);
+            }
+        }
+    }
+}
