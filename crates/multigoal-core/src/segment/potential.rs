@@ -47,7 +47,8 @@ impl Potential {
     ///
     /// ```
     /// use multigoal_core::cell::Point;
-    /// use multigoal_core::segment::potential::{Potential, PotentialKind};
+    /// use multigoal_core::segment::potential::Potential;
+    /// use multigoal_core::settings::PotentialKind;
     /// let e = Potential::new(PotentialKind::DEFAULT, Point::new(0.0, 0.0), Point::new(4.0, 0.0));
     /// assert_eq!(e.at(Point::new(4.0, 0.0)), 0.0);
     /// assert_eq!(e.at(Point::new(4.0, 2.0)), 2.0 + 0.5 * 2.0);
