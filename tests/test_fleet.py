@@ -165,7 +165,7 @@ def test_fleet_cli_and_plan_file(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv,text", [
-    (["--robots", "0"], "a fleet needs at least one robot"),
+    (["--robots", "0"], "invalid robots: 0 (must be a whole number from 1 to"),
     (["--robots", "3000"], "cannot place 3000 distinct robot starts"),
     (["--robots", "2", "--robot-radius", "-1"], "robot_radius must be a positive number"),
     (["--robots", "2", "--starts", "missing-starts.csv"], "starts file not found: missing-starts.csv"),

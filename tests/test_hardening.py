@@ -89,7 +89,7 @@ def test_an_impossible_robot_count_is_refused(tmp_path):
     with pytest.raises(InvalidParameterError, match="cannot place 5000 distinct robot starts"):
         multigoal.plan(grid, [(0, 0), (5, 5)], robots=5000, mode="split")
     for robots in (2**32 + 1, 10**30, -1):
-        with pytest.raises(InvalidParameterError, match="robots must be an integer from 0 to"):
+        with pytest.raises(InvalidParameterError, match=r"invalid robots: .* \(must be a whole number from 1 to"):
             multigoal.plan(grid, [(0, 0), (5, 5)], robots=robots)
     with pytest.raises(InvalidParameterError, match="count must be an integer"):
         multigoal.random_goals(grid, 10**30)
@@ -101,7 +101,7 @@ def test_a_fleet_at_clearance_zero_gets_a_radius_of_half_a_cell():
     assert plan.status == "ok" and plan.settings["robot_radius"] == 0.5
     assert multigoal.check_fleet(grid, plan).valid
     for radius in (0.0, -1.0, float("nan"), float("inf")):
-        with pytest.raises(InvalidParameterError, match="robot_radius must be a positive number"):
+        with pytest.raises(InvalidParameterError, match=r"invalid robot_radius: .*must be a finite number, above 0"):
             multigoal.plan(grid, [(1, 1), (6, 6)], robots=2, clearance=0.0, robot_radius=radius)
 
 

@@ -98,11 +98,15 @@ def _unit_speed_trajectory(robot: Any) -> np.ndarray:
 def check_fleet(grid: OccupancyGrid, plan: Plan, *, v_max: float = 1.0) -> CheckReport:
     """The continuous-time fleet check (independent of the planners): every pair of robots
     at least ``2 * robot_radius`` apart at every real time (finished robots parked at their last
-    point), every trajectory piece free at the clearance, speeds at most ``v_max`` cells per time
+    point), every trajectory piece keeping ``max(clearance, robot_radius)`` from every obstacle (a
+    robot is a disk), speeds at most ``v_max`` cells per time
     unit, trajectories from t = 0, and every goal a segment claims passed by its trajectory. A
     robot without a trajectory (a single-robot plan) drives its segments at speed 1."""
     clearance = float(plan.settings.get("clearance", 0.5))
     radius = float(plan.settings.get("robot_radius", clearance))
+    if all(r.trajectory is None for r in plan.robots):
+        # a plan of the single-robot planner keeps the clearance only: its robot is a point
+        radius = min(radius, clearance)
     trajectories, visits = [], []
     for r in plan.robots:
         if r.trajectory is None:

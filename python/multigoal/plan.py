@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 from dataclasses import dataclass, field
+from enum import StrEnum
 from importlib import resources
 from os import PathLike
 from pathlib import Path
@@ -29,7 +30,31 @@ from .io._json import load_json
 from .io.limits import DEFAULT_LIMITS
 from .schema.plan1 import PLAN_SCHEMA, first_problem
 
-__all__ = ["PLAN_SCHEMA", "MapInfo", "Plan", "RobotPlan", "Segment", "plan_schema", "validate_plan_dict"]
+__all__ = ["PLAN_SCHEMA", "MapInfo", "Plan", "PlanStatus", "RobotPlan", "Segment", "SegmentStatus", "Stop",
+           "plan_schema", "validate_plan_dict"]
+
+
+class PlanStatus(StrEnum):
+    """Outcome of a plan (compares equal to its name: ``plan.status == "ok"``)."""
+
+    OK = "ok"
+    PARTIAL = "partial"
+    FAILED = "failed"
+
+
+class SegmentStatus(StrEnum):
+    """Outcome of a segment."""
+
+    OK = "ok"
+    FALLBACK = "fallback"
+    FAILED = "failed"
+
+
+class Stop(StrEnum):
+    """Why a run stopped before it was done."""
+
+    TIME_LIMIT = "time_limit"
+    CANCELLED = "cancelled"
 
 #: Largest goal coordinate a plan may hold: floats are exact integers up to 2^53.
 _MAX_CELL = 2**53
@@ -64,18 +89,25 @@ class Segment:
     to: tuple[float, float]
     to_goal: int | None
     planner: str
-    status: str
+    status: SegmentStatus
     path: np.ndarray
     length: float
     message: str = ""
     initial_path: np.ndarray | None = None
     optimal_length: float | None = None
+    #: why it failed or fell back: one of :data:`multigoal.options.REASONS` (``None`` when ok)
+    reason: str | None = None
+
+    def __post_init__(self) -> None:
+        self.status = SegmentStatus(self.status)
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {"from": [_num(v) for v in self.from_], "to": [_num(v) for v in self.to],
-                               "to_goal": self.to_goal, "planner": self.planner, "status": self.status}
+                               "to_goal": self.to_goal, "planner": self.planner, "status": str(self.status)}
         if self.status != "ok" or self.message:
             out["message"] = self.message
+        if self.reason is not None:
+            out["reason"] = str(self.reason)
         if self.initial_path is not None:
             out["initial_path"] = _point_list(self.initial_path)
         out["path"] = _point_list(self.path)
@@ -91,7 +123,7 @@ class Segment:
         return cls(from_=tuple(map(float, d["from"])), to=tuple(map(float, d["to"])), to_goal=to_goal,
                    planner=d["planner"], status=d["status"], path=_points(d["path"]), length=float(d["length"]),
                    message=d.get("message", "") or "", initial_path=None if initial is None else _points(initial),
-                   optimal_length=d.get("optimal_length"))
+                   optimal_length=d.get("optimal_length"), reason=d.get("reason"))
 
 
 @dataclass
@@ -150,10 +182,16 @@ class Plan:
     map: MapInfo
     settings: dict[str, Any]
     goals: np.ndarray
-    status: str
+    status: PlanStatus
     length: float
     robots: list[RobotPlan]
     timings_ms: dict[str, float] = field(default_factory=dict)
+    #: why the run stopped early (a time limit), if it did; the plan is then partial or failed
+    stopped: Stop | None = None
+
+    def __post_init__(self) -> None:
+        self.status = PlanStatus(self.status)
+        self.stopped = None if self.stopped is None else Stop(self.stopped)
 
     @property
     def segments(self) -> list[Segment]:
@@ -178,11 +216,14 @@ class Plan:
 
     def to_dict(self) -> dict[str, Any]:
         """The plan as plain JSON-ready data (schema ``multigoal/plan@1``)."""
-        return {"schema": PLAN_SCHEMA, "map": self.map.to_dict(), "settings": dict(self.settings),
-                "goals": [[int(x), int(y)] for x, y in np.asarray(self.goals).reshape(-1, 2)],
-                "status": self.status, "length": float(self.length),
-                "robots": [r.to_dict() for r in self.robots],
-                "timings_ms": {k: float(v) for k, v in self.timings_ms.items()}}
+        out = {"schema": PLAN_SCHEMA, "map": self.map.to_dict(), "settings": dict(self.settings),
+               "goals": [[int(x), int(y)] for x, y in np.asarray(self.goals).reshape(-1, 2)],
+               "status": str(self.status), "length": float(self.length),
+               "robots": [r.to_dict() for r in self.robots],
+               "timings_ms": {k: float(v) for k, v in self.timings_ms.items()}}
+        if self.stopped is not None:
+            out["stopped"] = str(self.stopped)
+        return out
 
     def to_json(self, path: str | PathLike[str]) -> Path:
         """Write the plan file; creates missing folders. Returns the path written."""
@@ -208,7 +249,7 @@ class Plan:
             raise PlanFormatError(f"goals must be cells: a coordinate is beyond +-2^53 ({_MAX_CELL})", path=source)
         return cls(map=info, settings=dict(d["settings"]), goals=goals.astype(np.int64), status=d["status"],
                    length=float(d["length"]), robots=[RobotPlan.from_dict(r) for r in d["robots"]],
-                   timings_ms=dict(d["timings_ms"]))
+                   timings_ms=dict(d["timings_ms"]), stopped=d.get("stopped"))
 
     @classmethod
     def from_json(cls, path: str | PathLike[str], *, max_bytes: int = DEFAULT_LIMITS.plan_bytes,

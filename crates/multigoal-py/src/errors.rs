@@ -87,7 +87,12 @@ fn fill(err: &PlanError, kw: &Bound<'_, PyDict>) -> PyResult<&'static str> {
         }
         PlanError::ShapeMismatch { .. } => "MapFormatError",
         PlanError::InvalidParameter { name, .. } => {
-            kw.set_item("name", name)?;
+            // the attribute names the input as the API spells it (`open_tours`); GA options keep
+            // their prefixed name, as they are keys of the `ga` dict
+            let keyword = multigoal_core::options::option(name)
+                .filter(|o| !o.name.starts_with("ga_"))
+                .map_or(*name, |o| o.keyword);
+            kw.set_item("name", keyword)?;
             "InvalidParameterError"
         }
         PlanError::NotEnoughFreeCells { what, requested, .. } => {

@@ -8,6 +8,7 @@ mod convert;
 mod errors;
 mod goals;
 mod grid;
+mod options;
 mod plan;
 mod search;
 mod settings;
@@ -29,6 +30,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(verify::check_plan, m)?)?;
     m.add_function(wrap_pyfunction!(verify::check_fleet, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_fleet, m)?)?;
+    m.add_function(wrap_pyfunction!(options::options, m)?)?;
+    m.add_function(wrap_pyfunction!(settings::check_options, m)?)?;
+    m.add("REASONS", multigoal_core::solution::Failure::CODES.to_vec())?;
     m.add("DEFAULT_MAX_CELLS", multigoal_core::map::grid::DEFAULT_MAX_CELLS)?;
     Ok(())
 }

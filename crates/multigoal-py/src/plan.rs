@@ -26,9 +26,13 @@ pub fn plan_tour<'py>(
     let m = model.inner.clone();
     let cells = array_to_cells(&goals);
     let parsed = tour_settings(py, settings)?;
+    // the radius a fleet of this robot would have, recorded in the plan's settings
+    let radius = fleet_settings(py, settings)?.radius_at(m.clearance());
     let plan =
         run_stoppable(py, parsed.time_limit, move |stop| core_plan_tour(&TourProblem::new(m, cells, parsed)?, stop))?;
-    plan_to_dict(py, &plan)
+    let out = plan_to_dict(py, &plan)?;
+    out.set_item("robot_radius", radius)?;
+    Ok(out)
 }
 
 /// A closed tour from point 0 over `points` ((n, 2) float64) on straight-line distances,

@@ -62,3 +62,26 @@ pub fn tour_settings(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<TourSett
 pub fn fleet_settings(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<FleetSettings> {
     FleetSettings::from_options(&pairs(d)?).map_err(|e| error(py, d, &e))
 }
+
+/// Checks every option of the dict against the core's table and returns them with their values
+/// normalised (`int`, `float`, `str`, `bool`); `None` values are dropped (the default applies).
+#[pyfunction]
+pub fn check_options<'py>(py: Python<'py>, d: &Bound<'py, PyDict>) -> PyResult<Bound<'py, PyDict>> {
+    let out = PyDict::new(py);
+    for (name, v) in pairs(d)? {
+        let Some(spec) = multigoal_core::options::option(&name) else {
+            let err = multigoal_core::PlanError::InvalidParameter {
+                name: "options",
+                message: format!("unknown option {:?}", name.chars().take(40).collect::<String>()),
+            };
+            return Err(to_pyerr(py, &err));
+        };
+        match spec.check(&v).map_err(|e| error(py, d, &e))? {
+            Value::Text(t) => out.set_item(&name, t)?,
+            Value::Float(f) => out.set_item(&name, f)?,
+            Value::Int(i) => out.set_item(&name, i)?,
+            Value::Bool(b) => out.set_item(&name, b)?,
+        }
+    }
+    Ok(out)
+}

@@ -102,8 +102,9 @@ impl FleetReport {
 }
 
 /// Checks a fleet plan: (1) times non-decreasing, equal only at one position, starting at 0;
-/// (2) speed at most `v_max` (relative tolerance 1e-9) on every piece; (3) every piece free at
-/// `clearance`; (4) every pair of robots at least `2 radius` apart (tolerance 1e-9) at every
+/// (2) speed at most `v_max` (relative tolerance 1e-9) on every piece; (3) every piece keeps
+/// `max(clearance, radius)` from every obstacle (a robot is a disk: its whole body keeps off
+/// the walls, and the clearance is a floor on top of that); (4) every pair of robots at least `2 radius` apart (tolerance 1e-9) at every
 /// real time, parked robots included; (5) each `(robot, goal)` of `visits` passed by that
 /// robot's trajectory (a point or a piece within 1e-6 of the goal).
 ///
@@ -124,8 +125,8 @@ pub fn check_fleet(
         if !check_times(traj, &mut report) {
             continue;
         }
-        if params_ok[0] {
-            check_collisions(grid, clearance, traj, &mut report);
+        if params_ok[0] && params_ok[1] {
+            check_collisions(grid, clearance.max(radius), traj, &mut report);
         }
         if params_ok[2] {
             check_speed(v_max, traj, &mut report);
