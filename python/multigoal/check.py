@@ -54,9 +54,9 @@ class CheckReport:
 def _core_dict(plan: Plan) -> dict[str, Any]:
     def seg(s: Any) -> dict[str, Any]:
         initial = None if s.initial_path is None else np.ascontiguousarray(s.initial_path, dtype=np.float64).reshape(-1, 2)
-        return {"from": s.from_, "to": s.to, "to_goal": s.to_goal, "planner": s.planner, "status": s.status,
+        return {"from": s.from_, "to": s.to, "to_goal": s.to_goal, "planner": s.planner, "status": str(s.status),
                 "message": s.message, "path": np.ascontiguousarray(s.path, dtype=np.float64).reshape(-1, 2),
-                "initial_path": initial, "length": float(s.length)}
+                "initial_path": initial, "length": float(s.length), "optimal_length": s.optimal_length}
 
     robots = [{"id": r.id, "start": r.start, "tour": list(r.tour), "length": float(r.length),
                "segments": [seg(s) for s in r.segments]} for r in plan.robots]

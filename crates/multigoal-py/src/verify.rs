@@ -28,7 +28,13 @@ fn segment(d: &Bound<'_, PyDict>) -> PyResult<Segment> {
     let status = match item::<String>(d, "status")?.as_str() {
         "ok" => SegmentStatus::Ok,
         "fallback" => SegmentStatus::Fallback,
-        _ => SegmentStatus::Failed,
+        "failed" => SegmentStatus::Failed,
+        // a status the core does not know is an error of the caller, never read as "failed"
+        other => {
+            return Err(pyo3::exceptions::PyValueError::new_err(format!(
+                "unknown segment status {other:?} (ok, fallback, failed)"
+            )));
+        }
     };
     let path: PyReadonlyArray2<'_, f64> = item(d, "path")?;
     let initial = match d.get_item("initial_path")? {
@@ -45,7 +51,7 @@ fn segment(d: &Bound<'_, PyDict>) -> PyResult<Segment> {
         initial_path: initial,
         path: array_to_points(&path),
         length: item(d, "length")?,
-        optimal_length: None,
+        optimal_length: item::<Option<f64>>(d, "optimal_length").unwrap_or(None),
         failure: None,
     })
 }
