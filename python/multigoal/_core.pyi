@@ -1,5 +1,5 @@
 """Type stubs of the native module ``multigoal._core`` (the PyO3 binding). Checked against the
-module by ``tests/test_core_stubs.py`` (mypy's stubtest)."""
+module by ``tests/test_core_boundary.py`` (mypy's stubtest)."""
 
 from typing import Any, Final, final
 
@@ -7,7 +7,7 @@ from typing import Any, Final, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["CollisionModel", "DEFAULT_MAX_CELLS", "Grid", "REASONS", "check_fleet", "check_options", "check_plan", "find_path", "options", "order_matrix", "order_tour", "plan_fleet", "plan_tour", "random_goals", "validate_goals"]
+__all__ = ["CollisionModel", "DEFAULT_MAX_CELLS", "Grid", "REASONS", "check_fleet", "check_options", "echo_plan", "check_plan", "find_path", "options", "order_matrix", "order_tour", "plan_fleet", "plan_tour", "random_goals", "validate_goals"]
 
 DEFAULT_MAX_CELLS: Final[int]
 REASONS: Final[list[str]]
@@ -47,3 +47,4 @@ def check_plan(grid: Grid, clearance: float, plan: dict[str, Any], visit_all: bo
                closed: bool = True) -> dict[str, Any]: ...
 def check_fleet(grid: Grid, clearance: float, radius: float, trajectories: list[npt.NDArray[np.float64]],
                 visits: list[tuple[int, float, float]], v_max: float = 1.0) -> dict[str, Any]: ...
+def echo_plan(plan: dict[str, Any]) -> dict[str, Any]: ...

@@ -13,7 +13,7 @@ from .exceptions import InvalidParameterError, MapFileNotFoundError
 from .grid import OccupancyGrid
 from .options import OPTIONS, Distance, Enhance, Fallback, Mode, Objective, Order, Planner, Potential, choices
 from .options import default as _d
-from .plan import MapInfo, Plan, RobotPlan, Segment, SegmentStatus
+from .plan import MapInfo, Plan, RobotPlan, SegmentStatus
 
 __all__ = ["DISTANCES", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "MODES", "OBJECTIVES", "ORDERS", "PLANNERS", "POTENTIALS",
            "PathResult", "find_path", "order_goals", "plan", "random_goals", "solve_tsp"]
@@ -175,19 +175,13 @@ def _recorded(settings: dict[str, Any], fleet: bool = False) -> dict[str, Any]:
 
 
 def _plan_from_core(grid: OccupancyGrid, goals: np.ndarray, settings: dict[str, Any], raw: dict[str, Any]) -> Plan:
-    robots = []
-    for r in raw["robots"]:
-        segments = [Segment(from_=s["from"], to=s["to"], to_goal=s["to_goal"], planner=s["planner"],
-                            status=s["status"], path=s["path"], length=s["length"], message=s["message"],
-                            initial_path=s["initial_path"], optimal_length=s["optimal_length"],
-                            reason=s["reason"])
-                    for s in r["segments"]]
-        robots.append(RobotPlan(id=r["id"], start=r["start"], tour=list(r["tour"]), length=r["length"],
-                                segments=segments, trajectory=r.get("trajectory")))
+    """The core's plan dict (the plan file's keys) as a :class:`Plan`: the same reader as for
+    plan files, so the two cannot drift."""
     info = MapInfo(source=grid.source, width=grid.width, height=grid.height, resolution=grid.resolution,
                    origin=grid.origin)
-    return Plan(map=info, settings=settings, goals=goals, status=raw["status"], length=raw["length"], robots=robots,
-                timings_ms=dict(raw["timings_ms"]), stopped=raw["stopped"])
+    return Plan(map=info, settings=settings, goals=goals, status=raw["status"], length=raw["length"],
+                robots=[RobotPlan.from_dict(r) for r in raw["robots"]], timings_ms=dict(raw["timings_ms"]),
+                stopped=raw["stopped"])
 
 
 @dataclass(frozen=True)

@@ -51,19 +51,6 @@ class CheckReport:
                              for p in self.problems]}
 
 
-def _core_dict(plan: Plan) -> dict[str, Any]:
-    def seg(s: Any) -> dict[str, Any]:
-        initial = None if s.initial_path is None else np.ascontiguousarray(s.initial_path, dtype=np.float64).reshape(-1, 2)
-        return {"from": s.from_, "to": s.to, "to_goal": s.to_goal, "planner": s.planner, "status": str(s.status),
-                "message": s.message, "path": np.ascontiguousarray(s.path, dtype=np.float64).reshape(-1, 2),
-                "initial_path": initial, "length": float(s.length), "optimal_length": s.optimal_length}
-
-    robots = [{"id": r.id, "start": r.start, "tour": list(r.tour), "length": float(r.length),
-               "segments": [seg(s) for s in r.segments]} for r in plan.robots]
-    goals = np.ascontiguousarray(plan.goals, dtype=np.int64).reshape(-1, 2)
-    return {"goals": goals, "robots": robots, "length": float(plan.length)}
-
-
 def check(grid: OccupancyGrid, plan: Plan, *, fleet: bool = False) -> CheckReport:
     """Validate ``plan`` on ``grid`` with geometry that shares no code with the planners: every
     segment and initial path collision-free at the plan's clearance, segments contiguous,
@@ -78,7 +65,7 @@ def check(grid: OccupancyGrid, plan: Plan, *, fleet: bool = False) -> CheckRepor
     clearance = float(plan.settings.get("clearance", 0.5))
     visit_all = plan.settings.get("mode", "visit-all") == "visit-all"
     closed = not plan.settings.get("open", False)
-    raw = _core.check_plan(grid._core, clearance, _core_dict(plan), visit_all, closed)
+    raw = _core.check_plan(grid._core, clearance, plan.to_core_dict(), visit_all, closed)
     report.pieces_checked = int(raw["pieces_checked"])
     report.problems.extend(CheckProblem(p["kind"], p["message"], p["robot"], p["segment"]) for p in raw["problems"])
     if fleet or any(r.trajectory is not None for r in plan.robots):

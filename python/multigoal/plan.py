@@ -71,6 +71,10 @@ def _points(array: Any, width: int = 2) -> np.ndarray:
     return out.reshape(-1, width) if out.size else np.zeros((0, width))
 
 
+def _array(points: Any, width: int) -> np.ndarray:
+    return np.ascontiguousarray(points, dtype=np.float64).reshape(-1, width)
+
+
 def _num(v: float) -> float | int:
     """Integral floats are written as integers: cell paths stay short and readable."""
     f = float(v)
@@ -224,6 +228,23 @@ class Plan:
         if self.stopped is not None:
             out["stopped"] = str(self.stopped)
         return out
+
+    def to_core_dict(self) -> dict[str, Any]:
+        """The plan in the layout the core reads (the plan file's keys, paths as float arrays):
+        the input of the checkers. ``multigoal._core.echo_plan`` turns it into the core's plan
+        and back, which the tests use to keep both converters complete."""
+        def seg(s: Segment) -> dict[str, Any]:
+            initial = None if s.initial_path is None else _array(s.initial_path, 2)
+            return {"from": s.from_, "to": s.to, "to_goal": s.to_goal, "planner": s.planner, "status": str(s.status),
+                    "message": s.message, "reason": s.reason, "path": _array(s.path, 2), "initial_path": initial,
+                    "length": float(s.length), "optimal_length": s.optimal_length}
+
+        robots = [{"id": r.id, "start": r.start, "tour": list(r.tour), "length": float(r.length),
+                   "segments": [seg(s) for s in r.segments],
+                   "trajectory": None if r.trajectory is None else _array(r.trajectory, 3)} for r in self.robots]
+        return {"goals": np.ascontiguousarray(self.goals, dtype=np.int64).reshape(-1, 2), "robots": robots,
+                "length": float(self.length), "status": str(self.status),
+                "stopped": None if self.stopped is None else str(self.stopped)}
 
     def to_json(self, path: str | PathLike[str]) -> Path:
         """Write the plan file; creates missing folders. Returns the path written."""

@@ -16,6 +16,14 @@ pub enum SegmentStatus {
 }
 
 impl SegmentStatus {
+    /// Every status.
+    pub const ALL: [Self; 3] = [Self::Ok, Self::Fallback, Self::Failed];
+
+    /// The status called `name` in plan files, if any.
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+
     /// The name used in plan files.
     pub fn name(self) -> &'static str {
         match self {
@@ -38,6 +46,14 @@ pub enum PlanStatus {
 }
 
 impl PlanStatus {
+    /// Every status.
+    pub const ALL: [Self; 3] = [Self::Ok, Self::Partial, Self::Failed];
+
+    /// The status called `name` in plan files, if any.
+    pub fn parse(name: &str) -> Option<Self> {
+        Self::ALL.into_iter().find(|s| s.name() == name)
+    }
+
     /// The name used in plan files.
     pub fn name(self) -> &'static str {
         match self {
@@ -87,6 +103,13 @@ pub enum Failure {
     },
     /// The run's time limit or a cancel stopped the run before this part was planned.
     Stopped(Stop),
+    /// A failure read back from a plan (a file, or Python): its reason code and message.
+    Reported {
+        /// One of [`Failure::CODES`].
+        code: &'static str,
+        /// The segment's message.
+        message: String,
+    },
     /// A fleet robot found no conflict-free path within its search budget.
     FleetBlocked {
         /// The robot.
@@ -105,7 +128,14 @@ impl Failure {
             Self::PlannerTimeLimit { .. } => "planner_time_limit",
             Self::Stopped(stop) => stop.name(),
             Self::FleetBlocked { .. } => "fleet_blocked",
+            Self::Reported { code, .. } => code,
         }
+    }
+
+    /// The failure a plan reports by `code` and `message` (`None` for an unknown code).
+    pub fn reported(code: &str, message: &str) -> Option<Self> {
+        let code = Self::CODES.iter().find(|&&c| c == code)?;
+        Some(Self::Reported { code, message: message.to_string() })
     }
 
     /// Every reason code, for schemas and docs.
@@ -123,7 +153,7 @@ impl std::fmt::Display for Failure {
             }
             Self::Stopped(Stop::TimeLimit) => write!(f, "not planned: the run's time limit was reached"),
             Self::Stopped(Stop::Cancelled) => write!(f, "not planned: the run was cancelled"),
-            Self::FleetBlocked { message, .. } => write!(f, "{message}"),
+            Self::FleetBlocked { message, .. } | Self::Reported { message, .. } => write!(f, "{message}"),
         }
     }
 }

@@ -10,6 +10,7 @@ mod goals;
 mod grid;
 mod options;
 mod plan;
+mod plan_dict;
 mod search;
 mod settings;
 mod verify;
@@ -30,6 +31,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(verify::check_plan, m)?)?;
     m.add_function(wrap_pyfunction!(verify::check_fleet, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_fleet, m)?)?;
+    m.add_function(wrap_pyfunction!(plan_dict::echo_plan, m)?)?;
     m.add_function(wrap_pyfunction!(options::options, m)?)?;
     m.add_function(wrap_pyfunction!(settings::check_options, m)?)?;
     m.add("REASONS", multigoal_core::solution::Failure::CODES.to_vec())?;

@@ -5,14 +5,14 @@ use multigoal_core::order::{order_matrix as core_order_matrix, order_points};
 use multigoal_core::pipeline::fleet::plan_fleet_tours;
 use multigoal_core::pipeline::tour::plan_tour as core_plan_tour;
 use multigoal_core::problem::{FleetProblem, Starts, TourProblem};
-use multigoal_core::solution::{RobotPlan, Segment, TourPlan};
-use numpy::{PyArrayMethods, PyReadonlyArray2};
+use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
 
-use crate::convert::{array_to_cells, array_to_points, points_to_array};
+use crate::convert::{array_to_cells, array_to_points};
 use crate::errors::run_stoppable;
 use crate::grid::PyCollisionModel;
+use crate::plan_dict::plan_to_dict;
 use crate::settings::{fleet_settings, tour_settings};
 
 /// Plans a closed single-robot tour through `goals` ((n, 2) int64) with the settings dict.
@@ -91,66 +91,5 @@ pub fn plan_fleet<'py>(
     let out = plan_to_dict(py, &plan)?;
     out.set_item("starts", crate::convert::cells_to_array(py, &starts)?)?;
     out.set_item("robot_radius", radius)?;
-    Ok(out)
-}
-
-fn plan_to_dict<'py>(py: Python<'py>, plan: &TourPlan) -> PyResult<Bound<'py, PyDict>> {
-    let out = PyDict::new(py);
-    out.set_item("status", plan.status.name())?;
-    out.set_item("stopped", plan.stopped.map(multigoal_core::termination::Stop::name))?;
-    out.set_item("length", plan.length)?;
-    let robots = PyList::empty(py);
-    for r in &plan.robots {
-        robots.append(robot_to_dict(py, r)?)?;
-    }
-    out.set_item("robots", robots)?;
-    let t = PyDict::new(py);
-    t.set_item("distances", plan.timings.distances_ms)?;
-    t.set_item("order", plan.timings.order_ms)?;
-    t.set_item("paths", plan.timings.paths_ms)?;
-    t.set_item("enhance", plan.timings.enhance_ms)?;
-    t.set_item("total", plan.timings.total_ms)?;
-    out.set_item("timings_ms", t)?;
-    Ok(out)
-}
-
-fn robot_to_dict<'py>(py: Python<'py>, robot: &RobotPlan) -> PyResult<Bound<'py, PyDict>> {
-    let out = PyDict::new(py);
-    out.set_item("id", robot.id)?;
-    out.set_item("start", (robot.start.x, robot.start.y))?;
-    out.set_item("tour", robot.tour.clone())?;
-    out.set_item("length", robot.length)?;
-    let segments = PyList::empty(py);
-    for s in &robot.segments {
-        segments.append(segment_to_dict(py, s)?)?;
-    }
-    out.set_item("segments", segments)?;
-    match &robot.trajectory {
-        Some(t) => {
-            let flat: Vec<f64> = t.iter().flat_map(|(time, p)| [*time, p.x, p.y]).collect();
-            out.set_item("trajectory", numpy::PyArray1::from_vec(py, flat).reshape([t.len(), 3])?)?;
-        }
-        None => out.set_item("trajectory", py.None())?,
-    }
-    Ok(out)
-}
-
-/// A segment as a dict with numpy paths.
-pub fn segment_to_dict<'py>(py: Python<'py>, s: &Segment) -> PyResult<Bound<'py, PyDict>> {
-    let out = PyDict::new(py);
-    out.set_item("from", (s.from.x, s.from.y))?;
-    out.set_item("to", (s.to.x, s.to.y))?;
-    out.set_item("to_goal", s.to_goal)?;
-    out.set_item("planner", &s.planner)?;
-    out.set_item("status", s.status.name())?;
-    out.set_item("message", &s.message)?;
-    out.set_item("reason", s.failure.as_ref().map(multigoal_core::solution::Failure::code))?;
-    match &s.initial_path {
-        Some(p) => out.set_item("initial_path", points_to_array(py, p)?)?,
-        None => out.set_item("initial_path", py.None())?,
-    }
-    out.set_item("path", points_to_array(py, &s.path)?)?;
-    out.set_item("length", s.length)?;
-    out.set_item("optimal_length", s.optimal_length)?;
     Ok(out)
 }

@@ -9,7 +9,7 @@ use pyo3::types::PyDict;
 
 use crate::errors::run;
 use crate::grid::PyCollisionModel;
-use crate::plan::segment_to_dict;
+use crate::plan_dict::segment_to_dict;
 use crate::settings::tour_settings;
 
 /// The path from `start` to `goal` as a segment dict (`status` ok, fallback or failed;

@@ -1,73 +1,15 @@
-//! `check_plan`: the independent checker, over a plan given as plain dicts.
+//! `check_plan`, `check_fleet`: the independent checkers.
 
 use multigoal_core::cell::Point;
-use multigoal_core::solution::{PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
 use multigoal_core::verify::fleet::{check_fleet as core_check_fleet, FleetTrajectory, TimedPoint};
 use multigoal_core::verify::plan::check_plan as core_check_plan;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{array_to_cells, array_to_points};
 use crate::errors::run;
 use crate::grid::PyGrid;
-
-fn item<'py, T: FromPyObjectOwned<'py>>(d: &Bound<'py, PyDict>, key: &str) -> PyResult<T> {
-    match d.get_item(key)? {
-        Some(v) => v.extract::<T>().map_err(Into::into),
-        None => Err(pyo3::exceptions::PyKeyError::new_err(key.to_string())),
-    }
-}
-
-fn point(d: &Bound<'_, PyDict>, key: &str) -> PyResult<Point> {
-    let (x, y): (f64, f64) = item(d, key)?;
-    Ok(Point::new(x, y))
-}
-
-fn segment(d: &Bound<'_, PyDict>) -> PyResult<Segment> {
-    let status = match item::<String>(d, "status")?.as_str() {
-        "ok" => SegmentStatus::Ok,
-        "fallback" => SegmentStatus::Fallback,
-        "failed" => SegmentStatus::Failed,
-        // a status the core does not know is an error of the caller, never read as "failed"
-        other => {
-            return Err(pyo3::exceptions::PyValueError::new_err(format!(
-                "unknown segment status {other:?} (ok, fallback, failed)"
-            )));
-        }
-    };
-    let path: PyReadonlyArray2<'_, f64> = item(d, "path")?;
-    let initial = match d.get_item("initial_path")? {
-        Some(v) if !v.is_none() => Some(array_to_points(&v.extract::<PyReadonlyArray2<'_, f64>>()?)),
-        _ => None,
-    };
-    Ok(Segment {
-        from: point(d, "from")?,
-        to: point(d, "to")?,
-        to_goal: item(d, "to_goal")?,
-        planner: item(d, "planner")?,
-        status,
-        message: item::<Option<String>>(d, "message")?.unwrap_or_default(),
-        initial_path: initial,
-        path: array_to_points(&path),
-        length: item(d, "length")?,
-        optimal_length: item::<Option<f64>>(d, "optimal_length").unwrap_or(None),
-        failure: None,
-    })
-}
-
-fn robot(d: &Bound<'_, PyDict>) -> PyResult<RobotPlan> {
-    let list: Bound<'_, PyList> = item(d, "segments")?;
-    let segments = list.iter().map(|s| segment(s.cast::<PyDict>()?)).collect::<PyResult<Vec<_>>>()?;
-    Ok(RobotPlan {
-        id: item(d, "id")?,
-        start: point(d, "start")?,
-        tour: item(d, "tour")?,
-        segments,
-        length: item(d, "length")?,
-        trajectory: None,
-    })
-}
+use crate::plan_dict::plan_from_dict;
 
 /// Checks a plan (dict with `goals` (n, 2) int64, `robots`, `length`) against the grid at the
 /// clearance. Returns `{"valid": bool, "problems": [dict], "pieces_checked": int}`.
@@ -81,17 +23,7 @@ pub fn check_plan<'py>(
     visit_all: bool,
     closed: bool,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let goals: PyReadonlyArray2<'_, i64> = item(plan, "goals")?;
-    let robots: Bound<'_, PyList> = item(plan, "robots")?;
-    let robots = robots.iter().map(|r| robot(r.cast::<PyDict>()?)).collect::<PyResult<Vec<_>>>()?;
-    let tour = TourPlan {
-        stopped: None,
-        status: PlanStatus::Ok,
-        goals: array_to_cells(&goals),
-        robots,
-        length: item(plan, "length")?,
-        timings: Timings::default(),
-    };
+    let tour = plan_from_dict(plan)?;
     let g = grid.inner.clone();
     let report = run(py, move || Ok(core_check_plan(&g, clearance, &tour, visit_all, closed)))?;
     let out = PyDict::new(py);
