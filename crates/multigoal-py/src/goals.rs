@@ -1,26 +1,12 @@
-//! Goal validation and random goals.
+//! Random goals (goals given by the caller are checked by the problem types of the core).
 
-use multigoal_core::problem::goals::{random_goals as core_random_goals, validate_goals as core_validate_goals};
-use numpy::{PyArray2, PyReadonlyArray2};
+use multigoal_core::problem::goals::random_goals as core_random_goals;
+use numpy::PyArray2;
 use pyo3::prelude::*;
 
-use crate::convert::{array_to_cells, cells_to_array};
+use crate::convert::cells_to_array;
 use crate::errors::run;
 use crate::grid::PyCollisionModel;
-
-/// Raises `InvalidGoalError` for the first unusable goal of a `(n, 2)` int64 array.
-#[pyfunction]
-#[pyo3(signature = (model, goals, min_goals = 2))]
-pub fn validate_goals(
-    py: Python<'_>,
-    model: &PyCollisionModel,
-    goals: PyReadonlyArray2<'_, i64>,
-    min_goals: usize,
-) -> PyResult<()> {
-    let m = model.inner.clone();
-    let cells = array_to_cells(&goals);
-    run(py, move || core_validate_goals(&m, &cells, min_goals))
-}
 
 /// `count` distinct, mutually reachable random free goals, seeded.
 #[pyfunction]

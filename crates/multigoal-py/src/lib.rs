@@ -23,7 +23,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<grid::PyGrid>()?;
     m.add_class::<grid::PyCollisionModel>()?;
     m.add_function(wrap_pyfunction!(search::find_path, m)?)?;
-    m.add_function(wrap_pyfunction!(goals::validate_goals, m)?)?;
     m.add_function(wrap_pyfunction!(goals::random_goals, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_tour, m)?)?;
     m.add_function(wrap_pyfunction!(plan::order_tour, m)?)?;
