@@ -54,7 +54,7 @@ def dependencies() -> dict[tuple[str, ...], set[tuple[str, ...]]]:
                     if ref[:k] != module[:k]:  # not the module itself nor one of its parents
                         found.add(ref[:k])
                     break
-        graph[module] = {d for d in found if d != module and d != ()}
+        graph[module] = {d for d in found if d not in (module, ())}
     return graph
 
 

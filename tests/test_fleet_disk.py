@@ -4,6 +4,8 @@ overlap walls in plans it called valid)."""
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -29,7 +31,7 @@ def test_disks_keep_their_radius_from_walls(mode, radius):
     assert plan.status == "ok"
     for robot in plan.robots:
         xy = robot.trajectory[:, 1:]
-        for a, b in zip(xy[:-1], xy[1:]):
+        for a, b in itertools.pairwise(xy):
             assert segment_free(grid.blocked, radius, tuple(a), tuple(b)), (robot.id, a, b)
     assert multigoal.check_fleet(grid, plan).valid
 

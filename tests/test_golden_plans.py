@@ -33,7 +33,7 @@ def first_difference(recorded: Any, now: Any, where: str = "plan") -> str | None
     if isinstance(recorded, list):
         if not isinstance(now, list) or len(now) != len(recorded):
             return f"{where}: expected a list of {len(recorded)}, got {now!r:.80}"
-        for k, (a, b) in enumerate(zip(recorded, now)):
+        for k, (a, b) in enumerate(zip(recorded, now, strict=True)):
             found = first_difference(a, b, f"{where}[{k}]")
             if found:
                 return found

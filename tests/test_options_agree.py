@@ -45,10 +45,9 @@ def test_plan_takes_every_option_of_the_table() -> None:
 
 
 def test_exported_tuples_are_the_tables() -> None:
-    assert multigoal.ORDERS == options.choices("order")
-    assert multigoal.PLANNERS == options.choices("planner")
-    assert multigoal.ENHANCERS == options.choices("enhance")
-    assert multigoal.FALLBACKS == options.choices("fallback")
+    for exported, name in [(multigoal.ORDERS, "order"), (multigoal.PLANNERS, "planner"),
+                           (multigoal.ENHANCERS, "enhance"), (multigoal.FALLBACKS, "fallback")]:
+        assert exported == options.choices(name)
 
 
 def test_the_core_refuses_what_the_table_refuses() -> None:

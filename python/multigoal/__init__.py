@@ -4,23 +4,26 @@ Coordinates everywhere: cell ``(x, y)`` is column ``x``, row ``y``, 0-based, row
 distances in cells. See the README for the collision model.
 """
 
-from .api import (DISTANCES, ENHANCERS, FALLBACKS, GA_DEFAULTS, ORDERS, PLANNERS, POTENTIALS, PathResult, find_path,
-                  order_goals, plan, random_goals, solve_tsp)
+from . import options
+from .api import (DISTANCES, ENHANCERS, FALLBACKS, GA_DEFAULTS, MODES, OBJECTIVES, ORDERS, PLANNERS, POTENTIALS,
+                  PathResult, find_path, order_goals, plan, random_goals, solve_tsp)
 from .check import CheckProblem, CheckReport, check, check_fleet
 from .compare import CompareRow, compare
 from .exceptions import (GoalFormatError, GoalLimitError, InternalError, InvalidGoalError, InvalidParameterError,
                          InvalidPointError, LimitExceededError, MapFileNotFoundError, MapFormatError, MapLimitError,
                          MapSizeError, MultigoalError, NonFiniteCoordinateError, PlanFormatError, PlanLimitError)
 from .grid import DEFAULT_MAX_CELLS, OccupancyGrid
-from .plan import MapInfo, Plan, RobotPlan, Segment
+from .plan import MapInfo, Plan, PlanStatus, RobotPlan, Segment, SegmentStatus, Stop
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "DEFAULT_MAX_CELLS", "DISTANCES", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "ORDERS", "PLANNERS", "POTENTIALS",
-    "CheckProblem", "CheckReport", "CompareRow", "GoalFormatError", "GoalLimitError", "InternalError", "InvalidGoalError",
-    "InvalidParameterError", "InvalidPointError", "LimitExceededError", "MapFileNotFoundError", "MapFormatError",
-    "MapLimitError", "MapSizeError", "MapInfo", "MultigoalError", "NonFiniteCoordinateError", "OccupancyGrid",
-    "PathResult", "Plan", "PlanFormatError", "PlanLimitError", "RobotPlan", "Segment",
-    "check", "check_fleet", "compare", "find_path", "order_goals", "plan", "random_goals", "solve_tsp",
+    "DEFAULT_MAX_CELLS", "DISTANCES", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "MODES", "OBJECTIVES", "ORDERS",
+    "PLANNERS", "POTENTIALS",
+    "CheckProblem", "CheckReport", "CompareRow", "GoalFormatError", "GoalLimitError", "InternalError",
+    "InvalidGoalError", "InvalidParameterError", "InvalidPointError", "LimitExceededError", "MapFileNotFoundError",
+    "MapFormatError", "MapLimitError", "MapSizeError", "MapInfo", "MultigoalError", "NonFiniteCoordinateError",
+    "OccupancyGrid", "PathResult", "Plan", "PlanFormatError", "PlanLimitError", "PlanStatus", "RobotPlan", "Segment",
+    "SegmentStatus", "Stop",
+    "check", "check_fleet", "compare", "find_path", "options", "order_goals", "plan", "random_goals", "solve_tsp",
 ]

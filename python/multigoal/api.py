@@ -15,8 +15,8 @@ from .options import OPTIONS, Distance, Enhance, Fallback, Mode, Objective, Orde
 from .options import default as _d
 from .plan import MapInfo, Plan, RobotPlan, SegmentStatus
 
-__all__ = ["DISTANCES", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "MODES", "OBJECTIVES", "ORDERS", "PLANNERS", "POTENTIALS",
-           "PathResult", "find_path", "order_goals", "plan", "random_goals", "solve_tsp"]
+__all__ = ["DISTANCES", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "MODES", "OBJECTIVES", "ORDERS", "PLANNERS",
+           "POTENTIALS", "PathResult", "find_path", "order_goals", "plan", "random_goals", "solve_tsp"]
 
 #: Goal orderings (the core's table: :func:`multigoal.options.option` ``("order")`` has each
 #: one's doc): ``ga`` the paper's genetic algorithm, ``nearest``, ``given``, ``exact`` Held-Karp
@@ -66,8 +66,9 @@ def _options(ga: dict[str, Any] | None = None, **values: Any) -> dict[str, Any]:
         raise InvalidParameterError(f"ga must be a dict of GA options, got {type(ga).__name__}", name="ga", value=ga)
     unknown = set(ga or {}) - set(GA_DEFAULTS)
     if unknown:
-        raise InvalidParameterError(f"unknown GA option(s) {sorted(map(str, unknown))} (known: {', '.join(GA_DEFAULTS)})",
-                                    name="ga", value=ga)
+        known = ", ".join(GA_DEFAULTS)
+        raise InvalidParameterError(f"unknown GA option(s) {sorted(map(str, unknown))} (known: {known})", name="ga",
+                                    value=ga)
     values.update({f"ga_{key}": value for key, value in (ga or {}).items()})
     return dict(_core.check_options(values))
 

@@ -63,12 +63,23 @@ _MAX_CELL = 2**53
 def plan_schema() -> dict[str, Any]:
     """The JSON Schema of ``multigoal/plan@1`` shipped with the package."""
     text = resources.files("multigoal").joinpath("schema/plan-1.schema.json").read_text(encoding="utf-8")
-    return json.loads(text)
+    schema: dict[str, Any] = json.loads(text)
+    return schema
 
 
 def _points(array: Any, width: int = 2) -> np.ndarray:
     out = np.asarray(array, dtype=np.float64)
     return out.reshape(-1, width) if out.size else np.zeros((0, width))
+
+
+def _pair(values: Any) -> tuple[float, float]:
+    x, y = values
+    return float(x), float(y)
+
+
+def _pose(values: Any) -> tuple[float, float, float]:
+    x, y, yaw = values
+    return float(x), float(y), float(yaw)
 
 
 def _array(points: Any, width: int) -> np.ndarray:
@@ -124,7 +135,7 @@ class Segment:
     def from_dict(cls, d: dict[str, Any]) -> Segment:
         initial = d.get("initial_path")
         to_goal = None if d["to_goal"] is None else int(d["to_goal"])
-        return cls(from_=tuple(map(float, d["from"])), to=tuple(map(float, d["to"])), to_goal=to_goal,
+        return cls(from_=_pair(d["from"]), to=_pair(d["to"]), to_goal=to_goal,
                    planner=d["planner"], status=d["status"], path=_points(d["path"]), length=float(d["length"]),
                    message=d.get("message", "") or "", initial_path=None if initial is None else _points(initial),
                    optimal_length=d.get("optimal_length"), reason=d.get("reason"))
@@ -159,7 +170,7 @@ class RobotPlan:
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> RobotPlan:
         traj = d.get("trajectory")
-        return cls(id=int(d["id"]), start=tuple(map(float, d["start"])), tour=[int(g) for g in d["tour"]],
+        return cls(id=int(d["id"]), start=_pair(d["start"]), tour=[int(g) for g in d["tour"]],
                    length=float(d["length"]), segments=[Segment.from_dict(s) for s in d["segments"]],
                    trajectory=None if traj is None else _points(traj, 3))
 
@@ -262,7 +273,7 @@ class Plan:
         validate_plan_dict(d, source)
         m = d["map"]
         info = MapInfo(source=m["source"], width=int(m["width"]), height=int(m["height"]),
-                       resolution=m["resolution"], origin=None if m["origin"] is None else tuple(m["origin"]))
+                       resolution=m["resolution"], origin=None if m["origin"] is None else _pose(m["origin"]))
         goals = np.asarray(d["goals"], dtype=np.float64).reshape(-1, 2)
         if not np.all(goals == np.round(goals)):
             raise PlanFormatError("goals must be cells (integer coordinates)", path=source)
