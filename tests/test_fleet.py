@@ -60,6 +60,33 @@ def test_random_fleets_never_conflict(case, open_tours):
     assert all(r.trajectory is not None and r.trajectory[0, 0] == 0 for r in plan.robots)
 
 
+#: Share of solvable fleets (sparse maps, 2-3 robots, 2-5 goals) that must be planned fully:
+#: the property test above only asks that failures are reported, this one fails when the planner
+#: gives up on instances it should solve.
+MIN_SUCCESS = 0.95
+
+
+@pytest.mark.parametrize("mode", ["visit-all", "split"])
+def test_solvable_fleets_are_planned(mode):
+    rng = np.random.default_rng(7)
+    planned = tried = 0
+    for k in range(80):
+        side = int(rng.integers(10, 20))
+        grid = multigoal.OccupancyGrid(rng.random((side, side)) < 0.08)
+        _, sizes = grid.components(0.5)
+        if max(sizes, default=0) < side * side // 2:
+            continue  # a map cut in pieces: not known to be solvable
+        goals = multigoal.random_goals(grid, int(rng.integers(2, 6)), seed=k)
+        plan = multigoal.plan(grid, goals, robots=int(rng.integers(2, 4)), mode=mode, seed=k)
+        tried += 1
+        planned += plan.status == "ok"
+        _assert_sound(grid, plan)
+        if plan.status == "ok":
+            assert multigoal.check_fleet(grid, plan).valid
+    assert tried >= 60
+    assert planned >= MIN_SUCCESS * tried, f"{planned} of {tried} solvable {mode} fleets planned"
+
+
 CORRIDOR = ["@@@@@@@@@", ".........", "@@@@.@@@@", "@@@@@@@@@"]
 
 
