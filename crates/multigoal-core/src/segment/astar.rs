@@ -1,36 +1,16 @@
 //! A* on the 8-connected grid of free cell centres with octile costs: complete and optimal.
 
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use super::{GridPath, SearchStatus};
 use crate::cell::Cell;
 use crate::cell::{cell_path_length, octile};
 use crate::map::collision::CollisionModel;
+use crate::queue::MinCost;
+use crate::termination::{Termination, POLL_EVERY};
 
+/// The parent of the start cell: no cell.
 const NONE: u32 = u32::MAX;
-
-/// A heap entry: smaller `f` first, then larger `g` (deeper nodes) to break ties.
-#[derive(Clone, Copy, PartialEq)]
-struct Entry {
-    f: f64,
-    g: f64,
-    index: u32,
-}
-
-impl Eq for Entry {}
-
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.f.total_cmp(&self.f).then(self.g.total_cmp(&other.g)).then(other.index.cmp(&self.index))
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
 
 /// Reusable A* search state: its arrays are sized to the grid once and reset lazily by a
 /// generation stamp, so repeated queries cost only what they touch.
@@ -65,11 +45,13 @@ impl AStar {
     }
 
     /// Shortest 8-connected path from `start` to `goal`. Both must be free cells of the model;
-    /// otherwise the answer is [`SearchStatus::NoPath`].
-    pub fn find_path(&mut self, model: &CollisionModel, start: Cell, goal: Cell) -> GridPath {
+    /// otherwise the answer is [`SearchStatus::NoPath`]. When `stop` ends the run first the
+    /// answer is [`SearchStatus::Stopped`].
+    pub fn find_path(&mut self, model: &CollisionModel, start: Cell, goal: Cell, stop: &Termination) -> GridPath {
         let grid = model.grid();
+        let none = |status, expanded| GridPath { status, cells: vec![], length: f64::INFINITY, expanded };
         if !model.is_free_cell(start) || !model.is_free_cell(goal) {
-            return GridPath { status: SearchStatus::NoPath, cells: vec![], length: f64::INFINITY, expanded: 0 };
+            return none(SearchStatus::NoPath, 0);
         }
         self.next_generation();
         let gen = self.generation;
@@ -78,12 +60,18 @@ impl AStar {
         self.g[s] = 0.0;
         self.parent[s] = NONE;
         self.stamp[s] = gen;
-        open.push(Entry { f: octile(start, goal), g: 0.0, index: s as u32 });
+        // smaller f first, then larger g (deeper nodes), then the smaller cell index
+        open.push(MinCost { cost: octile(start, goal), tie: 0.0, item: s as u32 });
         let mut expanded = 0;
-        while let Some(Entry { g, index, .. }) = open.pop() {
+        while let Some(MinCost { tie: g, item: index, .. }) = open.pop() {
             let i = index as usize;
             if self.closed[i] == gen || g > self.g[i] {
                 continue;
+            }
+            if expanded % POLL_EVERY == 0 {
+                if let Some(why) = stop.reason() {
+                    return none(SearchStatus::Stopped(why), expanded);
+                }
             }
             self.closed[i] = gen;
             expanded += 1;
@@ -99,10 +87,10 @@ impl AStar {
                 self.stamp[j] = gen;
                 self.g[j] = ng;
                 self.parent[j] = index;
-                open.push(Entry { f: ng + octile(grid.cell(j), goal), g: ng, index: j as u32 });
+                open.push(MinCost { cost: ng + octile(grid.cell(j), goal), tie: ng, item: j as u32 });
             }
         }
-        GridPath { status: SearchStatus::NoPath, cells: vec![], length: f64::INFINITY, expanded }
+        none(SearchStatus::NoPath, expanded)
     }
 
     fn trace(&self, model: &CollisionModel, goal: usize) -> Vec<Cell> {
@@ -117,7 +105,7 @@ impl AStar {
     }
 }
 
-/// One-off A* query; see [`AStar::find_path`].
+/// One-off A* query that runs to the end; see [`AStar::find_path`].
 ///
 /// ```
 /// use multigoal_core::{map::collision::CollisionModel, segment::astar::astar, Cell, OccupancyGrid};
@@ -128,7 +116,7 @@ impl AStar {
 /// assert!((path.length - 5.0).abs() < 1e-12);
 /// ```
 pub fn astar(model: &CollisionModel, start: Cell, goal: Cell) -> GridPath {
-    AStar::new(model.grid().cell_count()).find_path(model, start, goal)
+    AStar::new(model.grid().cell_count()).find_path(model, start, goal, &Termination::never())
 }
 
 #[cfg(test)]

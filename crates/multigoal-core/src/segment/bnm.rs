@@ -21,6 +21,19 @@ use crate::cell::Cell;
 use crate::map::collision::{CollisionModel, DIRECTIONS};
 use crate::segment::potential::Potential;
 use crate::settings::PotentialKind;
+use crate::termination::{Stop, Termination, POLL_EVERY};
+
+/// Moves of the step budget per cell of the grid. The budget only guards against a run that
+/// does not end: a descent visits each cell at most once and each boundary-following phase
+/// walks around an obstacle on both sides, so a run that ends stays well inside it.
+const STEPS_PER_CELL: usize = 32;
+
+/// Moves of the step budget on top of [`STEPS_PER_CELL`], for tiny grids.
+const STEPS_MIN: usize = 1024;
+
+/// Turns (in eighths, toward the obstacle side first) tried by a boundary-following move from
+/// its heading: hug the obstacle (two eighths toward it), then turn outward up to the reverse.
+const FOLLOW_TURNS: [i64; 7] = [2, 1, 0, -1, -2, -3, -4];
 
 /// Outcome of a BNM run.
 #[derive(Debug, Clone, PartialEq)]
@@ -29,6 +42,8 @@ pub enum BnmStatus {
     Reached,
     /// The method gave up; the message says where and why.
     Failed(String),
+    /// The run stopped the method before it was done.
+    Stopped(Stop),
 }
 
 /// The initial feasible path of one segment.
@@ -55,10 +70,26 @@ struct Run<'a> {
     potential: Potential,
     visited: &'a mut [u32],
     generation: u32,
+    steps: usize,
     steps_left: usize,
+    stop: &'a Termination,
+    /// Why the run stopped, once it has.
+    stopped: Option<Stop>,
 }
 
 impl Run<'_> {
+    /// Whether another move may be taken: the budget is not spent and the run goes on
+    /// (polled every [`POLL_EVERY`] moves). The caller then spends the move.
+    fn may_step(&mut self) -> bool {
+        if self.steps_left == 0 || self.stopped.is_some() {
+            return false;
+        }
+        if (self.steps - self.steps_left) % POLL_EVERY == 0 {
+            self.stopped = self.stop.reason();
+        }
+        self.stopped.is_none()
+    }
+
     fn pot(&self, i: usize) -> f64 {
         self.potential.at(self.model.grid().cell(i).centre())
     }
@@ -98,10 +129,7 @@ impl Run<'_> {
     /// The next boundary-following move: from heading `h`, with the obstacle on side `s`,
     /// the first free direction turning from the obstacle side outward.
     fn follow_step(&self, i: usize, h: usize, s: i64) -> Option<usize> {
-        [2i64, 1, 0, -1, -2, -3, -4]
-            .into_iter()
-            .map(|r| (h as i64 + s * r).rem_euclid(8) as usize)
-            .find(|&k| self.model.can_move(i, k))
+        FOLLOW_TURNS.into_iter().map(|r| (h as i64 + s * r).rem_euclid(8) as usize).find(|&k| self.model.can_move(i, k))
     }
 
     /// Follows the boundary from the blocking cell `hit` on side `s`. Returns the walked cells
@@ -113,7 +141,7 @@ impl Run<'_> {
         let mut walked = Vec::new();
         let mut i = hit;
         loop {
-            if self.steps_left == 0 || !seen.insert((i, heading)) {
+            if !self.may_step() || !seen.insert((i, heading)) {
                 return None;
             }
             self.steps_left -= 1;
@@ -148,8 +176,16 @@ impl Bnm {
     }
 
     /// The initial feasible path from `start` to `goal` under the potential `kind`. Both must
-    /// be free cells of the model.
-    pub fn find_path(&mut self, model: &CollisionModel, start: Cell, goal: Cell, kind: PotentialKind) -> BnmPath {
+    /// be free cells of the model. When `stop` ends the run first the answer is
+    /// [`BnmStatus::Stopped`] with the cells visited so far.
+    pub fn find_path(
+        &mut self,
+        model: &CollisionModel,
+        start: Cell,
+        goal: Cell,
+        kind: PotentialKind,
+        stop: &Termination,
+    ) -> BnmPath {
         let grid = model.grid();
         if !model.is_free_cell(start) || !model.is_free_cell(goal) {
             let msg = "start or goal is not a free cell".to_string();
@@ -161,16 +197,27 @@ impl Bnm {
             self.generation = 1;
         }
         let potential = Potential::new(kind, start.centre(), goal.centre());
-        let steps = 32 * grid.cell_count() + 1024;
-        let mut run =
-            Run { model, potential, visited: &mut self.visited, generation: self.generation, steps_left: steps };
+        let steps = STEPS_PER_CELL * grid.cell_count() + STEPS_MIN;
+        let mut run = Run {
+            model,
+            potential,
+            visited: &mut self.visited,
+            generation: self.generation,
+            steps,
+            steps_left: steps,
+            stop,
+            stopped: None,
+        };
         let (s, t) = (grid.index(start), grid.index(goal));
         let mut path = vec![s];
         run.visited[s] = run.generation;
         let mut detours = 0;
         let mut i = s;
         while i != t {
-            if run.steps_left == 0 {
+            if !run.may_step() {
+                if let Some(why) = run.stopped {
+                    return BnmPath { status: BnmStatus::Stopped(why), ..failed(grid, &path, detours, String::new()) };
+                }
                 return failed(grid, &path, detours, format!("step budget of {steps} moves exhausted"));
             }
             run.steps_left -= 1;
@@ -185,6 +232,9 @@ impl Bnm {
             // to a leave point is taken; ties go to the side the boundary nodes favour.
             let sides = run.preferred_sides(i);
             let walks: Vec<Vec<usize>> = sides.iter().filter_map(|&side| run.follow(i, t, side)).collect();
+            if let Some(why) = run.stopped {
+                return BnmPath { status: BnmStatus::Stopped(why), ..failed(grid, &path, detours, String::new()) };
+            }
             let Some(walked) = walks.into_iter().min_by_key(Vec::len) else {
                 let c = grid.cell(i);
                 let msg = format!("blocked at ({}, {}): following the obstacle boundary on either side returns to a state already visited", c.x, c.y);
@@ -218,6 +268,7 @@ mod tests {
             Cell::new(a.0, a.1),
             Cell::new(b.0, b.1),
             PotentialKind::DEFAULT,
+            &Termination::never(),
         );
         (path, model)
     }

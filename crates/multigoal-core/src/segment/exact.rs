@@ -11,7 +11,6 @@
 //! defines. At c = 0 the circles shrink to the corners and the graph is the classic visibility
 //! graph; pinch points (two blocked cells touching diagonally) are not passages.
 
-use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
 use std::time::Instant;
 
@@ -19,11 +18,13 @@ use super::tangent::{
     arc_polyline, circle_to_circle, circle_to_point, convex_corners, in_window, point_to_circle, touch_point, turn,
     Corner,
 };
-use super::theta::theta_star;
+use super::theta::theta_star_until;
 use super::SearchStatus;
 use crate::cell::{polyline_length, Cell, Point};
 use crate::map::collision::CollisionModel;
+use crate::queue::MinCost;
 use crate::settings::ExactSettings;
+use crate::termination::{Stop, Termination, POLL_EVERY};
 
 /// Outcome of an exact query.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -32,8 +33,10 @@ pub enum ExactStatus {
     Found,
     /// Start and goal are not connected in the free space.
     NoPath,
-    /// The time limit was hit.
+    /// The planner's own time limit (`exact_time_limit_ms`) was hit.
     Timeout,
+    /// The run stopped the search before it was done.
+    Stopped(Stop),
 }
 
 /// An exact shortest path.
@@ -50,8 +53,21 @@ pub struct ExactPath {
     pub expanded: usize,
 }
 
+/// The node of the start point (corners are numbered from 0).
 const START: usize = usize::MAX;
+/// The node of the goal point.
 const GOAL: usize = usize::MAX - 1;
+
+/// Entries popped between two reads of the clock for the planner's own time limit.
+const TIME_CHECK_EVERY: usize = 64;
+
+/// Slack on the upper bound: an entry whose estimate equals the bound up to rounding is kept,
+/// so the path that defined the bound is still found.
+const BOUND_EPS: f64 = 1e-9;
+
+/// Consecutive path points closer than this are one point (an arc of zero turn, a tangent of
+/// zero length).
+const DEDUP_EPS: f64 = 1e-12;
 
 /// One queue entry: arrival at `node` with orientation `o` along direction `psi`.
 #[derive(Debug, Clone, Copy)]
@@ -64,26 +80,6 @@ struct Entry {
     parent: usize,
 }
 
-#[derive(Clone, Copy, PartialEq)]
-struct Queued {
-    f: f64,
-    id: usize,
-}
-
-impl Eq for Queued {}
-
-impl Ord for Queued {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.f.total_cmp(&self.f).then(other.id.cmp(&self.id))
-    }
-}
-
-impl PartialOrd for Queued {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
 /// The search of one query.
 struct Search<'a> {
     model: &'a CollisionModel,
@@ -94,7 +90,8 @@ struct Search<'a> {
     bound: f64,
     settings: ExactSettings,
     entries: Vec<Entry>,
-    open: BinaryHeap<Queued>,
+    /// Entry ids by estimate (ties: the earlier entry).
+    open: BinaryHeap<MinCost<usize>>,
 }
 
 impl Search<'_> {
@@ -117,9 +114,9 @@ impl Search<'_> {
 
     fn push(&mut self, entry: Entry, arrival: Point) {
         let f = entry.g + arrival.distance(self.goal);
-        if f <= self.bound + 1e-9 {
+        if f <= self.bound + BOUND_EPS {
             self.entries.push(entry);
-            self.open.push(Queued { f, id: self.entries.len() - 1 });
+            self.open.push(MinCost::new(f, self.entries.len() - 1));
         }
     }
 
@@ -201,20 +198,26 @@ impl Search<'_> {
             let leg = self.leg(&self.entries[k]);
             pts.extend_from_slice(&leg[1..]);
         }
-        pts.dedup_by(|a, b| a.distance(*b) < 1e-12);
+        pts.dedup_by(|a, b| a.distance(*b) < DEDUP_EPS);
         pts
     }
 
-    fn run(&mut self) -> ExactPath {
+    fn run(&mut self, stop: &Termination) -> ExactPath {
         let t0 = Instant::now();
+        let none = |status, expanded| ExactPath { status, points: vec![], length: f64::INFINITY, expanded };
         self.entries.push(Entry { node: START, o: 0.0, psi: 0.0, turn_at_parent: 0.0, g: 0.0, parent: 0 });
-        self.open.push(Queued { f: self.start.distance(self.goal), id: 0 });
+        self.open.push(MinCost::new(self.start.distance(self.goal), 0));
         let mut closed: HashSet<(usize, i8, usize, i8)> = HashSet::new();
         let mut expanded = 0usize;
-        while let Some(Queued { id, .. }) = self.open.pop() {
+        while let Some(MinCost { item: id, .. }) = self.open.pop() {
+            if expanded % POLL_EVERY == 0 {
+                if let Some(why) = stop.reason() {
+                    return none(ExactStatus::Stopped(why), expanded);
+                }
+            }
             expanded += 1;
-            if expanded % 64 == 0 && t0.elapsed().as_secs_f64() * 1e3 > self.settings.time_limit_ms {
-                return ExactPath { status: ExactStatus::Timeout, points: vec![], length: f64::INFINITY, expanded };
+            if expanded % TIME_CHECK_EVERY == 0 && t0.elapsed().as_secs_f64() * 1e3 > self.settings.time_limit_ms {
+                return none(ExactStatus::Timeout, expanded);
             }
             let e = self.entries[id];
             if id != 0 && !self.leg_is_free(&e) {
@@ -230,18 +233,21 @@ impl Search<'_> {
             }
             self.expand(id);
         }
-        ExactPath { status: ExactStatus::NoPath, points: vec![], length: f64::INFINITY, expanded }
+        none(ExactStatus::NoPath, expanded)
     }
 }
 
 /// The exact shortest path between the centres of two free cells. Its corners come from
-/// `corners` (see [`convex_corners`]; pass them in to reuse them over many queries).
+/// `corners` (see [`convex_corners`]; pass them in to reuse them over many queries). The
+/// planner's own time limit gives [`ExactStatus::Timeout`]; `stop` ending the run gives
+/// [`ExactStatus::Stopped`].
 pub fn exact_path_with(
     model: &CollisionModel,
     corners: &[Corner],
     start: Cell,
     goal: Cell,
     settings: &ExactSettings,
+    stop: &Termination,
 ) -> ExactPath {
     let none = |status| ExactPath { status, points: vec![], length: f64::INFINITY, expanded: 0 };
     if !model.is_free_cell(start) || !model.is_free_cell(goal) {
@@ -252,11 +258,19 @@ pub fn exact_path_with(
         return ExactPath { status: ExactStatus::Found, points: vec![s], length: 0.0, expanded: 0 };
     }
     let c = model.clearance();
-    let reference = theta_star(model, start, goal);
-    let bound = if reference.status == SearchStatus::Found { reference.length } else { f64::INFINITY };
-    // Only corners inside the ellipse of the bound can be on a path that is not longer.
-    let kept: Vec<Corner> =
-        corners.iter().copied().filter(|k| s.distance(k.at) + k.at.distance(t) <= bound + 2.0 * c + 1e-9).collect();
+    let reference = theta_star_until(model, start, goal, stop);
+    let bound = match reference.status {
+        SearchStatus::Found => reference.length,
+        SearchStatus::NoPath => f64::INFINITY,
+        SearchStatus::Stopped(why) => return none(ExactStatus::Stopped(why)),
+    };
+    // Only corners inside the ellipse of the bound can be on a path that is not longer: a
+    // path wrapping a corner passes within c of it, on each side of the detour.
+    let kept: Vec<Corner> = corners
+        .iter()
+        .copied()
+        .filter(|k| s.distance(k.at) + k.at.distance(t) <= bound + 2.0 * c + BOUND_EPS)
+        .collect();
     let mut search = Search {
         model,
         corners: kept,
@@ -268,16 +282,17 @@ pub fn exact_path_with(
         entries: Vec::new(),
         open: BinaryHeap::new(),
     };
-    let found = search.run();
+    let found = search.run(stop);
     if found.status == ExactStatus::Found {
         debug_assert!((polyline_length(&found.points) - found.length) >= -1e-6);
     }
     found
 }
 
-/// [`exact_path_with`] with the corners of the model's grid.
+/// [`exact_path_with`] with the corners of the model's grid, bounded only by the planner's own
+/// time limit.
 pub fn exact_path(model: &CollisionModel, start: Cell, goal: Cell, settings: &ExactSettings) -> ExactPath {
-    exact_path_with(model, &convex_corners(model.grid()), start, goal, settings)
+    exact_path_with(model, &convex_corners(model.grid()), start, goal, settings, &Termination::never())
 }
 
 #[cfg(test)]
@@ -285,6 +300,7 @@ mod tests {
     use super::*;
     use crate::map::grid::OccupancyGrid;
     use crate::segment::astar::astar;
+    use crate::segment::theta::theta_star;
     use proptest::prelude::*;
     use std::f64::consts::PI;
     use std::sync::Arc;

@@ -9,6 +9,7 @@ pub mod tangent;
 pub mod theta;
 
 use crate::cell::Cell;
+use crate::termination::Stop;
 
 /// Outcome of a point-to-point search.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -17,6 +18,8 @@ pub enum SearchStatus {
     Found,
     /// The goal cannot be reached from the start.
     NoPath,
+    /// The run stopped the search before it was done.
+    Stopped(Stop),
 }
 
 /// A path found by a grid search.

@@ -7,7 +7,7 @@ use crate::segment::astar::AStar;
 use crate::segment::bnm::{Bnm, BnmStatus};
 use crate::segment::exact::{exact_path_with, ExactStatus};
 use crate::segment::tangent::{convex_corners, Corner};
-use crate::segment::theta::theta_star;
+use crate::segment::theta::theta_star_until;
 use crate::segment::SearchStatus;
 use crate::settings::TourSettings;
 use crate::solution::Failure;
@@ -38,6 +38,15 @@ fn cells_to_raw(cells: &[Cell]) -> RawPath {
     RawPath { points: cells.iter().map(|c| c.centre()).collect(), exact_length: None }
 }
 
+/// The answer of a grid or any-angle search.
+fn searched(status: SearchStatus, planner: Planner, path: impl FnOnce() -> RawPath) -> Raw {
+    match status {
+        SearchStatus::Found => Ok(path()),
+        SearchStatus::NoPath => Err(Failure::NoPath { planner }),
+        SearchStatus::Stopped(why) => Err(Failure::Stopped(why)),
+    }
+}
+
 impl<'m> SegmentPlanners<'m> {
     /// Planners over `model`; their state is allocated on first use.
     pub fn new(model: &'m CollisionModel) -> Self {
@@ -49,10 +58,11 @@ impl<'m> SegmentPlanners<'m> {
         self.model
     }
 
-    /// Runs one planner from `a` to `b`.
+    /// Runs one planner from `a` to `b`, polling `stop` as it searches.
     ///
     /// # Errors
-    /// Why the planner found no path (a status for the segment, not a failure of the call).
+    /// Why the planner found no path (a status for the segment, not a failure of the call):
+    /// [`Failure::Stopped`] when `stop` ended the run first.
     pub fn run(&mut self, planner: Planner, settings: &TourSettings, a: Cell, b: Cell, stop: &Termination) -> Raw {
         if let Some(why) = stop.reason() {
             return Err(Failure::Stopped(why));
@@ -60,38 +70,32 @@ impl<'m> SegmentPlanners<'m> {
         let cells = self.model.grid().cell_count();
         match planner {
             Planner::AStar => {
-                let found = self.astar.get_or_insert_with(|| AStar::new(cells)).find_path(self.model, a, b);
-                if found.status == SearchStatus::Found {
-                    Ok(cells_to_raw(&found.cells))
-                } else {
-                    Err(Failure::NoPath { planner })
-                }
+                let found = self.astar.get_or_insert_with(|| AStar::new(cells)).find_path(self.model, a, b, stop);
+                searched(found.status, planner, || cells_to_raw(&found.cells))
             }
             Planner::Bnm => {
-                let found =
-                    self.bnm.get_or_insert_with(|| Bnm::new(cells)).find_path(self.model, a, b, settings.potential);
+                let bnm = self.bnm.get_or_insert_with(|| Bnm::new(cells));
+                let found = bnm.find_path(self.model, a, b, settings.potential, stop);
                 match found.status {
                     BnmStatus::Reached => Ok(cells_to_raw(&found.cells)),
                     BnmStatus::Failed(why) => Err(Failure::BnmStuck { why }),
+                    BnmStatus::Stopped(why) => Err(Failure::Stopped(why)),
                 }
             }
             Planner::Theta => {
-                let found = theta_star(self.model, a, b);
-                if found.status == SearchStatus::Found {
-                    Ok(RawPath { points: found.points, exact_length: None })
-                } else {
-                    Err(Failure::NoPath { planner })
-                }
+                let found = theta_star_until(self.model, a, b, stop);
+                searched(found.status, planner, || RawPath { points: found.points, exact_length: None })
             }
             Planner::Exact => {
                 let corners = self.corners.get_or_insert_with(|| convex_corners(self.model.grid()));
-                let found = exact_path_with(self.model, corners, a, b, &settings.exact);
+                let found = exact_path_with(self.model, corners, a, b, &settings.exact, stop);
                 match found.status {
                     ExactStatus::Found => Ok(RawPath { points: found.points, exact_length: Some(found.length) }),
                     ExactStatus::NoPath => Err(Failure::NoPath { planner }),
                     ExactStatus::Timeout => {
                         Err(Failure::PlannerTimeLimit { planner, limit_ms: settings.exact.time_limit_ms })
                     }
+                    ExactStatus::Stopped(why) => Err(Failure::Stopped(why)),
                 }
             }
         }

@@ -2,14 +2,20 @@
 //! line of sight (the exact segment test of the collision model), so paths bend only where
 //! they must, not at every cell.
 
-use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
 use super::SearchStatus;
 use crate::cell::{polyline_length, Cell, Point};
 use crate::map::collision::CollisionModel;
+use crate::queue::MinCost;
+use crate::termination::{Termination, POLL_EVERY};
 
+/// A cell not reached yet has no parent.
 const NONE: u32 = u32::MAX;
+
+/// A neighbour's cost must improve by more than this to replace its parent: rounding in the
+/// sums of Euclidean distances does not count as a shorter path.
+const IMPROVEMENT_EPS: f64 = 1e-12;
 
 /// An any-angle path.
 #[derive(Debug, Clone, PartialEq)]
@@ -24,27 +30,8 @@ pub struct AnyAnglePath {
     pub expanded: usize,
 }
 
-#[derive(Clone, Copy, PartialEq)]
-struct Entry {
-    f: f64,
-    index: u32,
-}
-
-impl Eq for Entry {}
-
-impl Ord for Entry {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.f.total_cmp(&self.f).then(other.index.cmp(&self.index))
-    }
-}
-
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
-}
-
-/// Theta* from `start` to `goal` (both must be free cells of the model).
+/// Theta* from `start` to `goal` (both must be free cells of the model), to the end; see
+/// [`theta_star_until`].
 ///
 /// ```
 /// use std::sync::Arc;
@@ -56,6 +43,12 @@ impl PartialOrd for Entry {
 /// assert!((path.length - 17f64.sqrt()).abs() < 1e-12);
 /// ```
 pub fn theta_star(model: &CollisionModel, start: Cell, goal: Cell) -> AnyAnglePath {
+    theta_star_until(model, start, goal, &Termination::never())
+}
+
+/// Theta* from `start` to `goal` (both must be free cells of the model); when `stop` ends the
+/// run first the answer is [`SearchStatus::Stopped`].
+pub fn theta_star_until(model: &CollisionModel, start: Cell, goal: Cell, stop: &Termination) -> AnyAnglePath {
     let none = AnyAnglePath { status: SearchStatus::NoPath, points: vec![], length: f64::INFINITY, expanded: 0 };
     if !model.is_free_cell(start) || !model.is_free_cell(goal) {
         return none;
@@ -71,12 +64,18 @@ pub fn theta_star(model: &CollisionModel, start: Cell, goal: Cell) -> AnyAnglePa
     let mut open = BinaryHeap::new();
     g[s] = 0.0;
     parent[s] = s as u32;
-    open.push(Entry { f: centre(s).distance(goal_pt), index: s as u32 });
+    // smaller f first, then the smaller cell index
+    open.push(MinCost::new(centre(s).distance(goal_pt), s as u32));
     let mut expanded = 0;
-    while let Some(Entry { index, .. }) = open.pop() {
+    while let Some(MinCost { item: index, .. }) = open.pop() {
         let i = index as usize;
         if closed[i] {
             continue;
+        }
+        if expanded % POLL_EVERY == 0 {
+            if let Some(why) = stop.reason() {
+                return AnyAnglePath { status: SearchStatus::Stopped(why), expanded, ..none };
+            }
         }
         closed[i] = true;
         expanded += 1;
@@ -95,10 +94,10 @@ pub fn theta_star(model: &CollisionModel, start: Cell, goal: Cell) -> AnyAnglePa
             } else {
                 (i, g[i] + cost)
             };
-            if candidate < g[j] - 1e-12 {
+            if candidate < g[j] - IMPROVEMENT_EPS {
                 g[j] = candidate;
                 parent[j] = via as u32;
-                open.push(Entry { f: candidate + centre(j).distance(goal_pt), index: j as u32 });
+                open.push(MinCost::new(candidate + centre(j).distance(goal_pt), j as u32));
             }
         }
     }
