@@ -6,9 +6,17 @@
 
 use super::reservations::{Reservations, Waypoint};
 use crate::map::collision::CollisionModel;
+use crate::termination::{Termination, POLL_EVERY};
 
-/// The enhanced leg of `robot` (a subsequence of `leg` with the same times).
-pub fn enhance_leg(model: &CollisionModel, res: &Reservations, robot: usize, leg: &[Waypoint]) -> Vec<Waypoint> {
+/// The enhanced leg of `robot` (a subsequence of `leg` with the same times). When `stop` ends
+/// the run, the rest of the leg is kept as it was (every piece still tested, so still valid).
+pub fn enhance_leg(
+    model: &CollisionModel,
+    res: &Reservations,
+    robot: usize,
+    leg: &[Waypoint],
+    stop: &Termination,
+) -> Vec<Waypoint> {
     if leg.len() <= 2 {
         return leg.to_vec();
     }
@@ -17,9 +25,18 @@ pub fn enhance_leg(model: &CollisionModel, res: &Reservations, robot: usize, leg
     };
     let mut out = vec![leg[0]];
     let mut anchor = 0;
+    let mut tests = 0usize;
     while anchor + 1 < leg.len() {
         let mut reach = anchor + 1;
-        while reach + 1 < leg.len() && ok(&leg[anchor], &leg[reach + 1]) {
+        while reach + 1 < leg.len() {
+            if tests % POLL_EVERY == 0 && stop.stopped() {
+                out.extend_from_slice(&leg[anchor + 1..]);
+                return out;
+            }
+            tests += 1;
+            if !ok(&leg[anchor], &leg[reach + 1]) {
+                break;
+            }
             reach += 1;
         }
         out.push(leg[reach]);

@@ -6,13 +6,27 @@
 
 use std::collections::{BinaryHeap, HashSet};
 
-use super::reservations::{Reservations, Waypoint};
+use super::reservations::{min_distance, min_separation, Reservations, Waypoint};
+use super::spacetime::Unplanned;
 use super::task::RobotTask;
 use crate::cell::octile;
 use crate::cell::{Cell, Point};
 use crate::map::collision::CollisionModel;
+use crate::queue::MinCost;
+use crate::termination::{Termination, POLL_EVERY};
 
+/// Duration of one joint step: a diagonal move at speed 1, so that any move of either robot
+/// fits one step.
 const STEP: f64 = std::f64::consts::SQRT_2;
+
+/// Priorities are truncated to multiples of `1 / COST_QUANTUM` steps: estimates equal up to
+/// rounding pop in the order their nodes were created.
+const COST_QUANTUM: f64 = 1e6;
+
+/// The queue key of a node with estimate `f` (in steps), created as node `id`.
+fn key(f: f64, id: usize) -> MinCost<usize> {
+    MinCost::new(((f * COST_QUANTUM) as u64) as f64, id)
+}
 
 #[derive(Clone, Copy, PartialEq, Eq, Hash)]
 struct State {
@@ -48,13 +62,11 @@ fn options(model: &CollisionModel, task: &RobotTask, c: Cell, k: usize) -> Vec<(
     out
 }
 
-/// Whether two robots moving uniformly over one step stay `2 r` apart.
+/// Whether two robots moving uniformly over one step stay `2 r` apart (the step as time 1).
 fn apart(a0: Point, a1: Point, b0: Point, b1: Point, radius: f64) -> bool {
     let d0 = (a0.x - b0.x, a0.y - b0.y);
     let dv = (a1.x - a0.x - (b1.x - b0.x), a1.y - a0.y - (b1.y - b0.y));
-    let vv = dv.0 * dv.0 + dv.1 * dv.1;
-    let s = if vv > 0.0 { (-(d0.0 * dv.0 + d0.1 * dv.1) / vv).clamp(0.0, 1.0) } else { 0.0 };
-    (d0.0 + dv.0 * s).hypot(d0.1 + dv.1 * s) >= 2.0 * radius - 1e-10
+    min_distance(d0, dv, 1.0) >= min_separation(radius)
 }
 
 fn cell(p: (i64, i64, usize)) -> Cell {
@@ -64,26 +76,30 @@ fn cell(p: (i64, i64, usize)) -> Cell {
 /// Timed waypoints per target of one robot.
 pub type Legs = Vec<Vec<Waypoint>>;
 
-/// Plans robots `ia` and `ib` together among `res` (which must hold neither). Returns their
-/// legs (timed waypoints per target, as prioritised planning gives them), or `None`.
+/// Plans robots `ia` and `ib` together among `res` (which must hold neither; its radius is
+/// theirs). Returns their legs (timed waypoints per target, as prioritised planning gives them).
+///
+/// # Errors
+/// [`Unplanned::Exhausted`] when no joint path is found within `max_expansions`,
+/// [`Unplanned::Stopped`] when `stop` ends the run first.
 pub fn plan_pair(
     model: &CollisionModel,
     res: &Reservations,
     tasks: &[RobotTask],
-    ia: usize,
-    ib: usize,
-    radius: f64,
+    (ia, ib): (usize, usize),
     max_expansions: usize,
-) -> Option<(Legs, Legs)> {
+    stop: &Termination,
+) -> Result<(Legs, Legs), Unplanned> {
+    let radius = res.radius();
     let (ta, tb) = (&tasks[ia], &tasks[ib]);
     let start = State { a: (ta.start.x, ta.start.y, 0), b: (tb.start.x, tb.start.y, 0), step: 0 };
     let h = |s: &State| remaining(ta, cell(s.a), s.a.2).max(remaining(tb, cell(s.b), s.b.2)) / STEP;
     let mut nodes = vec![Node { state: start, parent: usize::MAX }];
     let mut open = BinaryHeap::new();
-    open.push((std::cmp::Reverse(((h(&start)) * 1e6) as u64), std::cmp::Reverse(0usize)));
+    open.push(key(h(&start), 0));
     let mut closed = HashSet::new();
     let mut expansions = 0;
-    while let Some((_, std::cmp::Reverse(id))) = open.pop() {
+    while let Some(MinCost { item: id, .. }) = open.pop() {
         let s = nodes[id].state;
         if !closed.insert(s) {
             continue;
@@ -91,11 +107,16 @@ pub fn plan_pair(
         let t = f64::from(s.step) * STEP;
         let done = s.a.2 == ta.targets.len() && s.b.2 == tb.targets.len();
         if done && res.can_park(cell(s.a).centre(), t) && res.can_park(cell(s.b).centre(), t) {
-            return Some((legs(&nodes, id, true, ta), legs(&nodes, id, false, tb)));
+            return Ok((legs(&nodes, id, true, ta), legs(&nodes, id, false, tb)));
+        }
+        if expansions % POLL_EVERY == 0 {
+            if let Some(why) = stop.reason() {
+                return Err(Unplanned::Stopped(why));
+            }
         }
         expansions += 1;
         if expansions > max_expansions {
-            return None;
+            return Err(Unplanned::Exhausted);
         }
         let (pa, pb) = (cell(s.a).centre(), cell(s.b).centre());
         let next_b = options(model, tb, cell(s.b), s.b.2);
@@ -113,11 +134,11 @@ pub fn plan_pair(
                 }
                 nodes.push(Node { state: n, parent: id });
                 let f = f64::from(n.step) + h(&n);
-                open.push((std::cmp::Reverse((f * 1e6) as u64), std::cmp::Reverse(nodes.len() - 1)));
+                open.push(key(f, nodes.len() - 1));
             }
         }
     }
-    None
+    Err(Unplanned::Exhausted)
 }
 
 /// One robot's legs from the joint path: split where it reaches each target.

@@ -3,45 +3,19 @@
 //! starts). A robot that cannot be planned is moved to the front and the fleet is planned
 //! again; after the retry budget the best attempt is kept and its failures are reported.
 
+use super::joint::plan_pair;
 use super::reservations::{Reservations, Waypoint};
-use super::spacetime::{plan_leg, Leg, Space};
+use super::spacetime::{plan_leg, Leg, Space, Unplanned};
 pub use super::task::{RobotTask, Schedule};
-use crate::cell::Cell;
+use crate::cell::{Cell, Point};
 use crate::map::collision::CollisionModel;
 use crate::settings::FleetBudget;
+use crate::solution::Failure;
+use crate::termination::Termination;
 
-fn plan_robot(
-    model: &CollisionModel,
-    res: &Reservations,
-    task: &RobotTask,
-    robot: usize,
-    budget: &FleetBudget,
-) -> Result<(Vec<Vec<Waypoint>>, Vec<bool>), String> {
-    let (mut at, mut t) = (task.start, 0.0);
-    let (mut legs, mut guided) = (Vec::new(), Vec::new());
-    for (k, &to) in task.targets.iter().enumerate() {
-        let park = k + 1 == task.targets.len();
-        let base = Leg { from: at, to, t0: t, park, space: Space::Grid, max_expansions: budget.leg_expansions };
-        let guide = task.guides.get(k).and_then(Option::as_deref);
-        let along = guide.and_then(|g| {
-            plan_leg(
-                model,
-                res,
-                &Leg { space: Space::Guide(g), max_expansions: budget.guide_expansions, ..base },
-                Some(robot),
-            )
-        });
-        guided.push(along.is_some());
-        let Some(points) = along.or_else(|| plan_leg(model, res, &base, Some(robot))) else {
-            return Err(format!("robot {robot}: no conflict-free path from ({}, {}) at t = {t:.2} to ({}, {}) within {} expansions (blocked by the robots planned before it)", at.x, at.y, to.x, to.y, budget.leg_expansions));
-        };
-        let last = points[points.len() - 1];
-        t = last.t;
-        at = to;
-        legs.push(points);
-    }
-    Ok((legs, guided))
-}
+/// Planned robots tried as partners of a failed robot by the joint fallback: the ones that
+/// start nearest to it (the likeliest to be in its way).
+const REPAIR_NEIGHBOURS: usize = 3;
 
 /// One robot's whole trajectory from its legs (each leg starts where the one before ended).
 pub fn flatten(start: Cell, legs: &[Vec<Waypoint>]) -> Vec<Waypoint> {
@@ -52,85 +26,197 @@ pub fn flatten(start: Cell, legs: &[Vec<Waypoint>]) -> Vec<Waypoint> {
     out
 }
 
-/// The unplanned robots whose start is in the way of `robot`: those near the route it finds
-/// when robots that have not been planned are ignored. Planning them first frees the way.
-fn blockers(
-    model: &CollisionModel,
-    res: &Reservations,
-    waiting: &[(usize, crate::cell::Point)],
-    task: &RobotTask,
-    robot: usize,
+/// The legs of a planned robot and, per leg, whether its guide was followed.
+type Planned = (Vec<Vec<Waypoint>>, Vec<bool>);
+
+/// One attempt: the schedules (indexed by robot), the failed robots in planning order, and
+/// for the first failure the robots whose starts were in its way.
+type Attempt = (Vec<Schedule>, Vec<usize>, Vec<usize>);
+
+/// What every step of the fleet planning shares.
+struct Fleet<'a> {
+    model: &'a CollisionModel,
+    tasks: &'a [RobotTask],
     radius: f64,
-    budget: &FleetBudget,
-) -> Vec<usize> {
-    let mut open = res.clone();
-    open.set_waiting(Vec::new());
-    let Ok((legs, _)) = plan_robot(model, &open, task, robot, budget) else { return vec![] };
-    let route = flatten(task.start, &legs);
-    waiting
-        .iter()
-        .filter(|&&(other, p)| {
-            other != robot
-                && route
-                    .windows(2)
-                    .any(|w| crate::map::geometry::point_segment_distance(p, w[0].p, w[1].p) < 2.0 * radius)
-        })
-        .map(|&(other, _)| other)
-        .collect()
+    budget: &'a FleetBudget,
+    stop: &'a Termination,
 }
 
-/// One attempt with a priority order: the schedules (indexed by robot), the failures, and
-/// for the first failure the robots whose starts were in its way.
-fn attempt(
-    model: &CollisionModel,
-    tasks: &[RobotTask],
-    order: &[usize],
-    radius: f64,
-    budget: &FleetBudget,
-) -> (Vec<Schedule>, Vec<usize>, Vec<usize>) {
-    let mut res = Reservations::new(model.grid(), radius);
-    res.set_waiting(tasks.iter().enumerate().map(|(i, t)| (i, t.start.centre())).collect());
-    let mut schedules: Vec<Schedule> =
-        tasks.iter().map(|_| Schedule { legs: vec![], guided: vec![], failure: None }).collect();
-    let mut failed = Vec::new();
-    let mut in_the_way = Vec::new();
-    for (k, &robot) in order.iter().enumerate() {
-        match plan_robot(model, &res, &tasks[robot], robot, budget) {
-            Ok((legs, guided)) => {
-                res.add(robot, flatten(tasks[robot].start, &legs));
-                schedules[robot] = Schedule { legs, guided, failure: None };
-            }
-            Err(why) => {
-                if failed.is_empty() {
-                    let waiting: Vec<_> = order[k + 1..].iter().map(|&r| (r, tasks[r].start.centre())).collect();
-                    in_the_way = blockers(model, &res, &waiting, &tasks[robot], robot, radius, budget);
+impl Fleet<'_> {
+    /// The schedule of a robot that stays at its start, for `failure`.
+    fn unplanned(failure: Failure) -> Schedule {
+        Schedule { legs: vec![], guided: vec![], failure: Some(failure) }
+    }
+
+    /// Plans every leg of `robot` among `res`: along its guide first, else on the whole grid.
+    fn plan_robot(&self, res: &Reservations, robot: usize) -> Result<Planned, Failure> {
+        let (model, task, budget) = (self.model, &self.tasks[robot], self.budget);
+        let (mut at, mut t) = (task.start, 0.0);
+        let (mut legs, mut guided) = (Vec::new(), Vec::new());
+        for (k, &to) in task.targets.iter().enumerate() {
+            let park = k + 1 == task.targets.len();
+            let base = Leg { from: at, to, t0: t, park, space: Space::Grid, max_expansions: budget.leg_expansions };
+            let along = match task.guides.get(k).and_then(Option::as_deref) {
+                Some(g) => {
+                    let leg = Leg { space: Space::Guide(g), max_expansions: budget.guide_expansions, ..base };
+                    match plan_leg(model, res, &leg, Some(robot), self.stop) {
+                        Ok(points) => Some(points),
+                        Err(Unplanned::Exhausted) => None,
+                        Err(Unplanned::Stopped(why)) => return Err(Failure::Stopped(why)),
+                    }
                 }
-                // it stays where it is, for the rest of the plan
-                res.add(robot, vec![Waypoint { t: 0.0, p: tasks[robot].start.centre() }]);
-                schedules[robot].failure = Some(why);
-                failed.push(robot);
+                None => None,
+            };
+            guided.push(along.is_some());
+            let points = match along.map_or_else(|| plan_leg(model, res, &base, Some(robot), self.stop), Ok) {
+                Ok(points) => points,
+                Err(Unplanned::Stopped(why)) => return Err(Failure::Stopped(why)),
+                Err(Unplanned::Exhausted) => {
+                    let message = format!("robot {robot}: no conflict-free path from ({}, {}) at t = {t:.2} to ({}, {}) within {} expansions (blocked by the robots planned before it)", at.x, at.y, to.x, to.y, budget.leg_expansions);
+                    return Err(Failure::FleetBlocked { robot, message });
+                }
+            };
+            let last = points[points.len() - 1];
+            t = last.t;
+            at = to;
+            legs.push(points);
+        }
+        Ok((legs, guided))
+    }
+
+    /// The unplanned robots whose start is in the way of `robot`: those near the route it finds
+    /// when robots that have not been planned are ignored. Planning them first frees the way.
+    fn blockers(&self, res: &Reservations, waiting: &[(usize, Point)], robot: usize) -> Vec<usize> {
+        let mut open = res.clone();
+        open.set_waiting(Vec::new());
+        let Ok((legs, _)) = self.plan_robot(&open, robot) else { return vec![] };
+        let route = flatten(self.tasks[robot].start, &legs);
+        waiting
+            .iter()
+            .filter(|&&(other, p)| {
+                other != robot
+                    && route
+                        .windows(2)
+                        .any(|w| crate::map::geometry::point_segment_distance(p, w[0].p, w[1].p) < 2.0 * self.radius)
+            })
+            .map(|&(other, _)| other)
+            .collect()
+    }
+
+    /// One attempt with a priority order.
+    fn attempt(&self, order: &[usize]) -> Attempt {
+        let tasks = self.tasks;
+        let mut res = Reservations::new(self.model.grid(), self.radius);
+        res.set_waiting(tasks.iter().enumerate().map(|(i, t)| (i, t.start.centre())).collect());
+        let mut schedules: Vec<Schedule> =
+            tasks.iter().map(|_| Schedule { legs: vec![], guided: vec![], failure: None }).collect();
+        let mut failed = Vec::new();
+        let mut in_the_way = Vec::new();
+        for (k, &robot) in order.iter().enumerate() {
+            match self.plan_robot(&res, robot) {
+                Ok((legs, guided)) => {
+                    res.add(robot, flatten(tasks[robot].start, &legs));
+                    schedules[robot] = Schedule { legs, guided, failure: None };
+                }
+                Err(why) => {
+                    if failed.is_empty() && !matches!(why, Failure::Stopped(_)) {
+                        let waiting: Vec<_> = order[k + 1..].iter().map(|&r| (r, tasks[r].start.centre())).collect();
+                        in_the_way = self.blockers(&res, &waiting, robot);
+                    }
+                    // it stays where it is, for the rest of the plan
+                    res.add(robot, vec![Waypoint { t: 0.0, p: tasks[robot].start.centre() }]);
+                    schedules[robot] = Self::unplanned(why);
+                    failed.push(robot);
+                }
+            }
+        }
+        (schedules, failed, in_the_way)
+    }
+
+    /// The robots' reservations, leaving out `skip` (failed robots stay at their starts).
+    fn reservations_without(&self, schedules: &[Schedule], skip: &[usize]) -> Reservations {
+        let mut res = Reservations::new(self.model.grid(), self.radius);
+        for (r, s) in schedules.iter().enumerate() {
+            if skip.contains(&r) {
+                continue;
+            }
+            let traj = if s.failure.is_some() {
+                vec![Waypoint { t: 0.0, p: self.tasks[r].start.centre() }]
+            } else {
+                flatten(self.tasks[r].start, &s.legs)
+            };
+            res.add(r, traj);
+        }
+        res
+    }
+
+    /// Joint planning for robots that prioritised planning left at their starts: each failed
+    /// robot is planned together with another failed robot, or else with one of the
+    /// [`REPAIR_NEIGHBOURS`] planned robots that start nearest to it (that one is re-planned),
+    /// against all others.
+    fn repair_pairs(&self, schedules: &mut [Schedule]) {
+        let tasks = self.tasks;
+        let failed = |s: &[Schedule]| (0..s.len()).filter(|&r| s[r].failure.is_some()).collect::<Vec<_>>();
+        let mut searches_left = self.budget.joint_searches;
+        for f in failed(schedules) {
+            if schedules[f].failure.is_none() {
+                continue;
+            }
+            let mut partners: Vec<usize> = failed(schedules).into_iter().filter(|&r| r != f).collect();
+            let mut planned: Vec<usize> = (0..schedules.len()).filter(|&r| schedules[r].failure.is_none()).collect();
+            planned.sort_by(|&a, &b| {
+                tasks[a]
+                    .start
+                    .centre()
+                    .distance(tasks[f].start.centre())
+                    .total_cmp(&tasks[b].start.centre().distance(tasks[f].start.centre()))
+            });
+            partners.extend(planned.into_iter().take(REPAIR_NEIGHBOURS));
+            for p in partners {
+                if searches_left == 0 {
+                    return;
+                }
+                searches_left -= 1;
+                let res = self.reservations_without(schedules, &[f, p]);
+                match plan_pair(self.model, &res, tasks, (f, p), self.budget.joint_expansions, self.stop) {
+                    Ok((legs_f, legs_p)) => {
+                        let n_f = legs_f.len();
+                        let n_p = legs_p.len();
+                        schedules[f] = Schedule { legs: legs_f, guided: vec![false; n_f], failure: None };
+                        schedules[p] = Schedule { legs: legs_p, guided: vec![false; n_p], failure: None };
+                        break;
+                    }
+                    Err(Unplanned::Exhausted) => {}
+                    Err(Unplanned::Stopped(_)) => return,
+                }
             }
         }
     }
-    (schedules, failed, in_the_way)
 }
 
 /// Plans the fleet. The first order is `order`; for the next attempt the robots whose starts
 /// were in the way of the first failing robot move to the front, then that robot (priority
-/// inheritance). Returns the schedules of the best attempt (fewest failures).
+/// inheritance). Returns the schedules of the best attempt (fewest failures). When `stop` ends
+/// the run no further attempt is made, and robots not planned by then fail with
+/// [`Failure::Stopped`].
 pub fn plan_fleet(
     model: &CollisionModel,
     tasks: &[RobotTask],
     order: Vec<usize>,
     radius: f64,
     budget: &FleetBudget,
+    stop: &Termination,
 ) -> Vec<Schedule> {
+    let fleet = Fleet { model, tasks, radius, budget, stop };
     let mut order = order;
     let mut best: Option<(Vec<Schedule>, usize)> = None;
     let mut tried = Vec::new();
     for _ in 0..budget.attempts.max(1) {
+        if best.is_some() && stop.stopped() {
+            break;
+        }
         tried.push(order.clone());
-        let (schedules, failed, in_the_way) = attempt(model, tasks, &order, radius, budget);
+        let (schedules, failed, in_the_way) = fleet.attempt(&order);
         let n_failed = failed.len();
         if best.as_ref().is_none_or(|(_, f)| n_failed < *f) {
             best = Some((schedules, n_failed));
@@ -151,74 +237,6 @@ pub fn plan_fleet(
         order = next;
     }
     let mut schedules = best.map(|(s, _)| s).unwrap_or_default();
-    repair_pairs(model, tasks, &mut schedules, radius, budget);
+    fleet.repair_pairs(&mut schedules);
     schedules
-}
-
-/// The robots' reservations, leaving out `skip` (failed robots stay at their starts).
-fn reservations_without(
-    model: &CollisionModel,
-    tasks: &[RobotTask],
-    schedules: &[Schedule],
-    radius: f64,
-    skip: &[usize],
-) -> Reservations {
-    let mut res = Reservations::new(model.grid(), radius);
-    for (r, s) in schedules.iter().enumerate() {
-        if skip.contains(&r) {
-            continue;
-        }
-        let traj = if s.failure.is_some() {
-            vec![Waypoint { t: 0.0, p: tasks[r].start.centre() }]
-        } else {
-            flatten(tasks[r].start, &s.legs)
-        };
-        res.add(r, traj);
-    }
-    res
-}
-
-/// Joint planning for robots that prioritised planning left at their starts: each failed
-/// robot is planned together with another failed robot, or else with one of the three
-/// planned robots that start nearest to it (that one is re-planned), against all others.
-fn repair_pairs(
-    model: &CollisionModel,
-    tasks: &[RobotTask],
-    schedules: &mut [Schedule],
-    radius: f64,
-    budget: &FleetBudget,
-) {
-    let failed = |s: &[Schedule]| (0..s.len()).filter(|&r| s[r].failure.is_some()).collect::<Vec<_>>();
-    let mut searches_left = budget.joint_searches;
-    for f in failed(schedules) {
-        if schedules[f].failure.is_none() {
-            continue;
-        }
-        let mut partners: Vec<usize> = failed(schedules).into_iter().filter(|&r| r != f).collect();
-        let mut planned: Vec<usize> = (0..schedules.len()).filter(|&r| schedules[r].failure.is_none()).collect();
-        planned.sort_by(|&a, &b| {
-            tasks[a]
-                .start
-                .centre()
-                .distance(tasks[f].start.centre())
-                .total_cmp(&tasks[b].start.centre().distance(tasks[f].start.centre()))
-        });
-        partners.extend(planned.into_iter().take(3));
-        for p in partners {
-            if searches_left == 0 {
-                return;
-            }
-            searches_left -= 1;
-            let res = reservations_without(model, tasks, schedules, radius, &[f, p]);
-            if let Some((legs_f, legs_p)) =
-                super::joint::plan_pair(model, &res, tasks, f, p, radius, budget.joint_expansions)
-            {
-                let n_f = legs_f.len();
-                let n_p = legs_p.len();
-                schedules[f] = Schedule { legs: legs_f, guided: vec![false; n_f], failure: None };
-                schedules[p] = Schedule { legs: legs_p, guided: vec![false; n_p], failure: None };
-                break;
-            }
-        }
-    }
 }

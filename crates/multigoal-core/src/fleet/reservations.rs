@@ -21,6 +21,25 @@ pub struct Waypoint {
 /// allows 1e-9, so rounding can never make a planned plan fail it).
 const SEPARATION_EPS: f64 = 1e-10;
 
+/// Spacing of the points sampled along a piece to index it by cell: every point of the piece
+/// is within half of it of a sample.
+const SAMPLE_STEP: f64 = 0.5;
+
+/// Distinct robots whose exact test one query remembers, to test each robot once; a query
+/// near more robots than this only repeats some exact tests.
+const SEEN_CAP: usize = 16;
+
+/// Cells the index reaches beyond `2 r` around a sample: a reserved robot is within 0.25 of a
+/// sample of its piece, the tested robot likewise, and rounding each to a cell moves it by up
+/// to 0.71, so 1.92 cells suffice.
+const REACH_MARGIN: f64 = 2.0;
+
+/// Two index intervals of one robot and cell this close in time are merged into one.
+const MERGE_EPS: f64 = 1e-9;
+
+/// "Forever" for a parked robot: later than any planned time, far from overflowing.
+const PARK_HORIZON: f64 = f64::MAX / 4.0;
+
 #[derive(Debug, Clone, Copy)]
 struct Near {
     from: f64,
@@ -41,17 +60,25 @@ pub struct Reservations {
     waiting: Vec<(usize, Point)>,
 }
 
-/// Minimum over `[0, len]` of |d0 + dv s| for the relative position `d0` and velocity `dv`.
-fn min_distance(d0: (f64, f64), dv: (f64, f64), len: f64) -> f64 {
+/// The closest approach of two robots moving uniformly for a time `len`: the minimum over
+/// `s` in `[0, len]` of |d0 + dv s|, for the relative position `d0` at the start and the
+/// relative velocity `dv`. The one continuous-time distance of the fleet planners.
+pub fn min_distance(d0: (f64, f64), dv: (f64, f64), len: f64) -> f64 {
     let vv = dv.0 * dv.0 + dv.1 * dv.1;
     let s = if vv > 0.0 { (-(d0.0 * dv.0 + d0.1 * dv.1) / vv).clamp(0.0, len) } else { 0.0 };
     (d0.0 + dv.0 * s).hypot(d0.1 + dv.1 * s)
 }
 
-/// Points every 0.5 along segment `a`-`b`, both ends included: every point of the segment is
-/// within 0.25 of one of them.
+/// The smallest distance between the centres of two robots of `radius` that the planners
+/// accept: `2 r` less the tolerance [`SEPARATION_EPS`].
+pub fn min_separation(radius: f64) -> f64 {
+    2.0 * radius - SEPARATION_EPS
+}
+
+/// Points every [`SAMPLE_STEP`] along segment `a`-`b`, both ends included: every point of the
+/// segment is within half a step of one of them.
 fn samples(a: Point, b: Point) -> impl Iterator<Item = Point> {
-    let steps = (a.distance(b) / 0.5).ceil().max(1.0) as usize;
+    let steps = (a.distance(b) / SAMPLE_STEP).ceil().max(1.0) as usize;
     (0..=steps).map(move |k| {
         let s = k as f64 / steps as f64;
         Point::new(a.x + s * (b.x - a.x), a.y + s * (b.y - a.y))
@@ -76,9 +103,7 @@ fn state_at(traj: &[Waypoint], t: f64) -> (Point, (f64, f64)) {
 impl Reservations {
     /// Empty reservations on a grid, for robots of `radius` cells.
     pub fn new(grid: &OccupancyGrid, radius: f64) -> Self {
-        // a reserved robot is within 0.25 of a sampled point of its piece, the tested robot
-        // likewise, and rounding to cells moves each by up to 0.71
-        let reach = (2.0 * radius + 2.0).ceil() as i64;
+        let reach = (2.0 * radius + REACH_MARGIN).ceil() as i64;
         Self {
             width: grid.width(),
             height: grid.height(),
@@ -88,6 +113,11 @@ impl Reservations {
             near: vec![Vec::new(); grid.cell_count()],
             waiting: Vec::new(),
         }
+    }
+
+    /// The radius of the robots, in cells.
+    pub fn radius(&self) -> f64 {
+        self.radius
     }
 
     /// Marks robots that are not planned yet as standing at their starts.
@@ -118,7 +148,7 @@ impl Reservations {
             for x in (cx - self.reach).max(0)..=(cx + self.reach).min(self.width as i64 - 1) {
                 let list = &mut self.near[y as usize * self.width + x as usize];
                 match list.last_mut() {
-                    Some(n) if n.robot == robot && n.until >= from - 1e-9 => n.until = n.until.max(until),
+                    Some(n) if n.robot == robot && n.until >= from - MERGE_EPS => n.until = n.until.max(until),
                     _ => list.push(Near { from, until, robot }),
                 }
             }
@@ -133,7 +163,7 @@ impl Reservations {
 
     /// As [`Reservations::is_free`], leaving robot `ignore` out (when re-planning it).
     pub fn is_free_ignoring(&self, a: Point, b: Point, t0: f64, t1: f64, ignore: Option<usize>) -> bool {
-        let min_sep = 2.0 * self.radius - SEPARATION_EPS;
+        let min_sep = min_separation(self.radius);
         for &(robot, p) in &self.waiting {
             if Some(robot) == ignore {
                 continue;
@@ -143,7 +173,7 @@ impl Reservations {
                 return false;
             }
         }
-        let mut seen: [u32; 16] = [u32::MAX; 16];
+        let mut seen: [u32; SEEN_CAP] = [u32::MAX; SEEN_CAP];
         let mut n_seen = 0;
         let mut last_cell = (i64::MIN, i64::MIN);
         for p in samples(a, b) {
@@ -159,14 +189,14 @@ impl Reservations {
                 if n.until < t0
                     || n.from > t1
                     || Some(n.robot as usize) == ignore
-                    || seen[..n_seen.min(16)].contains(&n.robot)
+                    || seen[..n_seen.min(SEEN_CAP)].contains(&n.robot)
                 {
                     continue;
                 }
                 if !self.separated(n.robot as usize, a, b, t0, t1, min_sep) {
                     return false;
                 }
-                if n_seen < 16 {
+                if n_seen < SEEN_CAP {
                     seen[n_seen] = n.robot;
                     n_seen += 1;
                 }
@@ -205,18 +235,13 @@ impl Reservations {
 
     /// As [`Reservations::can_park`], leaving robot `ignore` out.
     pub fn can_park_ignoring(&self, p: Point, t: f64, ignore: Option<usize>) -> bool {
-        self.is_free_ignoring(p, p, t, f64::MAX / 4.0, ignore)
+        self.is_free_ignoring(p, p, t, PARK_HORIZON, ignore)
     }
 
     /// Replaces a planned robot's trajectory (its old index entries stay: they only cost
     /// extra exact tests, never a missed one).
     pub fn replace(&mut self, robot: usize, trajectory: Vec<Waypoint>) {
         self.add(robot, trajectory);
-    }
-
-    /// The reserved trajectory of a robot.
-    pub fn trajectory(&self, robot: usize) -> &[Waypoint] {
-        self.trajectories.get(robot).map_or(&[], Vec::as_slice)
     }
 }
 

@@ -2,16 +2,25 @@
 //! (1 or sqrt 2 time units at speed 1) or waits, every step tested exactly against the
 //! reservations. Either on the whole grid or along a given guide path (forward, back, wait).
 
-use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashMap};
 
 use super::reservations::{Reservations, Waypoint};
 use crate::cell::octile;
 use crate::cell::{Cell, Point};
 use crate::map::collision::CollisionModel;
+use crate::queue::MinCost;
+use crate::termination::{Stop, Termination, POLL_EVERY};
 
 /// Step of the wait grid: waits end on multiples of it.
 pub const WAIT: f64 = 0.5;
+
+/// A wait ends at least this fraction of [`WAIT`] after it starts: a departure just before a
+/// grid time does not produce a wait of (nearly) zero length.
+const MIN_WAIT_FRACTION: f64 = 0.1;
+
+/// Times closer than this are one time: an arrival this much before an earlier expansion is
+/// not earlier (sums of move durations are rounded).
+const TIME_EPS: f64 = 1e-9;
 
 /// Where a leg may go.
 #[derive(Debug, Clone, Copy)]
@@ -39,25 +48,13 @@ pub struct Leg<'a> {
     pub max_expansions: usize,
 }
 
-#[derive(Clone, Copy, PartialEq)]
-struct Open {
-    f: f64,
-    t: f64,
-    id: usize,
-}
-
-impl Eq for Open {}
-
-impl Ord for Open {
-    fn cmp(&self, other: &Self) -> Ordering {
-        other.f.total_cmp(&self.f).then(self.t.total_cmp(&other.t)).then(other.id.cmp(&self.id))
-    }
-}
-
-impl PartialOrd for Open {
-    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
-        Some(self.cmp(other))
-    }
+/// Why a space-time search (one leg, or a joint search) ended without a path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Unplanned {
+    /// No conflict-free path within the expansion budget (or the robot is not on its guide).
+    Exhausted,
+    /// The run stopped the search.
+    Stopped(Stop),
 }
 
 struct Node {
@@ -71,7 +68,7 @@ struct Node {
 /// later): departures after a wait happen on this grid, so the waits of different arrivals at
 /// a cell coincide.
 fn next_grid_time(t: f64) -> f64 {
-    ((t + 0.1 * WAIT) / WAIT).ceil() * WAIT
+    ((t + MIN_WAIT_FRACTION * WAIT) / WAIT).ceil() * WAIT
 }
 
 /// Longest wait before one move that a search considers.
@@ -116,40 +113,51 @@ fn earliest_departure(res: &Reservations, p: Point, q: Point, t: f64, dt: f64, i
 }
 
 /// Plans a leg; returns the timed waypoints from `(t0, from)` to the arrival at `to`
-/// (waits appear as repeated positions), or `None` within the expansion budget.
+/// (waits appear as repeated positions).
+///
+/// # Errors
+/// [`Unplanned::Exhausted`] when no path is found within the expansion budget,
+/// [`Unplanned::Stopped`] when `stop` ends the run first.
 pub fn plan_leg(
     model: &CollisionModel,
     reservations: &Reservations,
     leg: &Leg<'_>,
     ignore: Option<usize>,
-) -> Option<Vec<Waypoint>> {
+    stop: &Termination,
+) -> Result<Vec<Waypoint>, Unplanned> {
     let start_index = match leg.space {
-        Space::Guide(path) => path.iter().position(|&c| c == leg.from)?,
+        Space::Guide(path) => path.iter().position(|&c| c == leg.from).ok_or(Unplanned::Exhausted)?,
         Space::Grid => 0,
     };
     let mut nodes = vec![Node { cell: leg.from, index: start_index, t: leg.t0, parent: usize::MAX }];
+    // earliest arrival estimate first, then the later time (deeper nodes), then the first node
     let mut open = BinaryHeap::new();
-    open.push(Open { f: leg.t0 + octile(leg.from, leg.to), t: leg.t0, id: 0 });
+    open.push(MinCost { cost: leg.t0 + octile(leg.from, leg.to), tie: leg.t0, item: 0 });
     // Per (cell, guide index): the times it was expanded at. Waiting is folded into the moves
     // (each move leaves at its earliest safe time), so a later arrival is dominated if the
     // robot could have waited there since an earlier expansion: the search stays near the size
     // of a plain A* where nobody interferes (safe-interval planning, on a wait grid).
     let mut closed: HashMap<(i64, i64, usize), Vec<f64>> = HashMap::new();
     let mut expansions = 0;
-    while let Some(Open { id, .. }) = open.pop() {
+    while let Some(MinCost { item: id, .. }) = open.pop() {
         let (cell, index, t) = (nodes[id].cell, nodes[id].index, nodes[id].t);
         let times = closed.entry((cell.x, cell.y, index)).or_default();
         let p = cell.centre();
-        if times.iter().any(|&t0| t0 <= t + 1e-9 && reservations.is_free_ignoring(p, p, t0, t, ignore)) {
+        if times.iter().any(|&t0| t0 <= t + TIME_EPS && reservations.is_free_ignoring(p, p, t0, t, ignore)) {
             continue;
         }
         times.push(t);
         if cell == leg.to && (!leg.park || reservations.can_park_ignoring(cell.centre(), t, ignore)) {
-            return Some(trace(&nodes, id));
+            return Ok(trace(&nodes, id));
+        }
+        if expansions % POLL_EVERY == 0 {
+            if let Some(why) = stop.reason() {
+                return Err(Unplanned::Stopped(why));
+            }
         }
         expansions += 1;
         if expansions > leg.max_expansions {
-            return None;
+            return Err(Unplanned::Exhausted);
         }
         for (next, k, dt) in moves(model, leg.space, cell, index) {
             let Some(depart) = earliest_departure(reservations, p, next.centre(), t, dt, ignore) else { continue };
@@ -159,10 +167,10 @@ pub fn plan_leg(
                 parent = nodes.len() - 1;
             }
             nodes.push(Node { cell: next, index: k, t: depart + dt, parent });
-            open.push(Open { f: depart + dt + octile(next, leg.to), t: depart + dt, id: nodes.len() - 1 });
+            open.push(MinCost { cost: depart + dt + octile(next, leg.to), tie: depart + dt, item: nodes.len() - 1 });
         }
     }
-    None
+    Err(Unplanned::Exhausted)
 }
 
 fn trace(nodes: &[Node], goal: usize) -> Vec<Waypoint> {
@@ -188,9 +196,4 @@ fn merge_waits(points: Vec<Waypoint>) -> Vec<Waypoint> {
         }
     }
     out
-}
-
-/// Position at the end of a waypoint list.
-pub fn end_of(points: &[Waypoint]) -> Option<(f64, Point)> {
-    points.last().map(|w| (w.t, w.p))
 }

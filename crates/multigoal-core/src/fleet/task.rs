@@ -2,6 +2,7 @@
 
 use super::reservations::Waypoint;
 use crate::cell::Cell;
+use crate::solution::Failure;
 
 /// What one robot must do: visit `targets` in order from `start` (the last target is where it
 /// parks), optionally along guide paths (one per leg).
@@ -22,6 +23,7 @@ pub struct Schedule {
     pub legs: Vec<Vec<Waypoint>>,
     /// Per leg: whether its guide path was followed (false: planned on the whole grid).
     pub guided: Vec<bool>,
-    /// Why the robot stays at its start, if it could not be planned.
-    pub failure: Option<String>,
+    /// Why the robot stays at its start, if it could not be planned:
+    /// [`Failure::FleetBlocked`], or [`Failure::Stopped`] when the run stopped first.
+    pub failure: Option<Failure>,
 }

@@ -14,7 +14,7 @@ use crate::order::{distance_matrix, order_matrix};
 use crate::problem::FleetProblem;
 use crate::segment::planners::SegmentPlanners;
 use crate::settings::{FleetSettings, TourSettings};
-use crate::solution::{elapsed_ms, Failure, PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
+use crate::solution::{elapsed_ms, PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
 use crate::termination::Termination;
 
 /// The goal routes of every robot (goal indices in visiting order).
@@ -134,13 +134,13 @@ pub fn plan_fleet_tours(problem: &FleetProblem, stop: &Termination) -> Result<To
         starts.iter().zip(&routes).map(|(&s, r)| task_of(model, &mut planners, settings, s, r, goals, stop)).collect();
     let mut order: Vec<usize> = (0..starts.len()).collect();
     order.sort_by_key(|&r| std::cmp::Reverse(tasks[r].targets.len()));
-    let schedules = plan_fleet(model, &tasks, order, radius, &settings.budget);
+    let schedules = plan_fleet(model, &tasks, order, radius, &settings.budget, stop);
     let paths_ms = elapsed_ms(t_paths);
     let t_enh = Instant::now();
     let enhanced = if settings.tour.enhance == Enhance::None {
         schedules.iter().map(|s| s.legs.clone()).collect()
     } else {
-        enhance_all(model, &tasks, &schedules, radius)
+        enhance_all(model, &tasks, &schedules, radius, stop)
     };
     let enhance_ms = elapsed_ms(t_enh);
     let robots: Vec<RobotPlan> =
@@ -158,6 +158,7 @@ fn enhance_all(
     tasks: &[RobotTask],
     schedules: &[Schedule],
     radius: f64,
+    stop: &Termination,
 ) -> Vec<Vec<Vec<Waypoint>>> {
     let mut res = Reservations::new(model.grid(), radius);
     for (r, s) in schedules.iter().enumerate() {
@@ -165,7 +166,7 @@ fn enhance_all(
     }
     let mut out = Vec::with_capacity(schedules.len());
     for (r, s) in schedules.iter().enumerate() {
-        let legs: Vec<Vec<Waypoint>> = s.legs.iter().map(|leg| enhance_leg(model, &res, r, leg)).collect();
+        let legs: Vec<Vec<Waypoint>> = s.legs.iter().map(|leg| enhance_leg(model, &res, r, leg, stop)).collect();
         res.replace(r, flatten(tasks[r].start, &legs));
         out.push(legs);
     }
@@ -202,8 +203,8 @@ fn robot_plan(id: usize, task: &RobotTask, route: &[usize], schedule: &Schedule,
         };
         if let Some(why) = &schedule.failure {
             seg.status = SegmentStatus::Failed;
-            seg.message.clone_from(why);
-            seg.failure = Some(Failure::FleetBlocked { robot: id, message: why.clone() });
+            seg.message = why.to_string();
+            seg.failure = Some(why.clone());
         } else {
             if schedule.guided.get(k) == Some(&true) {
                 seg.planner = "guided".to_string();
