@@ -71,7 +71,8 @@ fn next_grid_time(t: f64) -> f64 {
     ((t + MIN_WAIT_FRACTION * WAIT) / WAIT).ceil() * WAIT
 }
 
-/// Longest wait before one move that a search considers.
+/// Longest wait before one move that a search considers: a robot that would have to wait
+/// longer is better served by another route (and the waits stay a finite set to search).
 pub const MAX_WAIT: f64 = 60.0;
 
 /// The moves (cell, guide index, duration) from a node.

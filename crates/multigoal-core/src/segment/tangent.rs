@@ -18,6 +18,9 @@ use crate::map::grid::OccupancyGrid;
 /// Angular tolerance of window and turn tests.
 const ANGLE_EPS: f64 = 1e-9;
 
+/// A turn (radians) at most this small draws no arc: the path only touches the circle.
+const MIN_TURN: f64 = 1e-12;
+
 /// A convex obstacle corner.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Corner {
@@ -116,7 +119,7 @@ pub fn circle_to_point(u: Point, o_u: f64, p: Point, c: f64) -> Option<(f64, f64
 /// pieces turn by at most `max_step` radians. Starts and ends on the circle.
 pub fn arc_polyline(at: Point, c: f64, o: f64, psi_in: f64, t: f64, max_step: f64) -> Vec<Point> {
     let start = touch_point(at, c, o, psi_in);
-    if c == 0.0 || t <= 1e-12 {
+    if c == 0.0 || t <= MIN_TURN {
         return vec![start];
     }
     let k = (t / max_step).ceil().max(1.0) as usize;
