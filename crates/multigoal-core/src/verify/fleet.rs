@@ -556,13 +556,26 @@ mod tests {
         // sqrt 2 at t = 3; before and after, the distance stays >= 2.
         let b = traj(1, &[(0.0, 2.0, 0.0), (2.0, 2.0, 0.0), (6.0, 2.0, 4.0)]);
         let fine = check_fleet(&grid, 0.0, SQRT_2 / 2.0, 1.0, &[a.clone(), b.clone()], &[]);
-        assert!(fine.is_valid(), "{fine:?}");
+        // disks of this radius touch the map border from row 2 of a 5-row map: only the
+        // separation is asked here
+        assert!(fine.problems.iter().all(|p| p.kind == "collision") && fine.conflicts.is_empty(), "{fine:?}");
         assert!(fine.intervals_checked >= 2, "the crossing needs the exact solve");
         let r = check_fleet(&grid, 0.0, SQRT_2 / 2.0 + 1e-6, 1.0, &[a, b], &[]);
         assert_eq!(r.conflicts.len(), 1);
         let c = r.conflicts[0];
         assert!((c.t - 3.0).abs() < 1e-9 && (c.distance - SQRT_2).abs() < 1e-12);
         assert!(close_pt(c.at_a, 3.0, 2.0) && close_pt(c.at_b, 2.0, 1.0));
+    }
+
+    #[test]
+    fn a_disk_keeps_its_radius_from_walls() {
+        let grid = open(9, 9);
+        let a = traj(0, &[(0.0, 1.0, 4.0), (6.0, 7.0, 4.0)]);
+        // 1.5 from the left and right borders at its ends: free for a disk of radius 1.5, not 2
+        assert!(check_fleet(&grid, 0.5, 1.5, 1.0, std::slice::from_ref(&a), &[]).is_valid());
+        let r = check_fleet(&grid, 0.5, 2.0, 1.0, &[a], &[]);
+        assert_eq!(kinds(&r), vec!["collision"], "{r:?}");
+        assert!(r.problems[0].message.contains("closer than 2"), "{r:?}");
     }
 
     #[test]
@@ -722,7 +735,8 @@ mod tests {
             }
             let end = a.points.last().unwrap().t.max(b.points.last().unwrap().t);
             let r = check_fleet(&open(7, 7), 0.0, 1e6, 1e9, &[a.clone(), b.clone()], &[]);
-            prop_assert!(r.problems.iter().all(|p| p.kind == "conflict"), "{:?}", r.problems);
+            // disks of radius 1e6 overlap every wall ("collision"): only the separation is asked
+            prop_assert!(r.problems.iter().all(|p| p.kind == "conflict" || p.kind == "collision"), "{:?}", r.problems);
             prop_assert_eq!(r.conflicts.len(), 1);
             let c = r.conflicts[0];
             let sampled = sampled_min(&a, &b, end);
