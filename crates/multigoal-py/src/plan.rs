@@ -41,9 +41,9 @@ pub fn order_tour(
 ) -> PyResult<Vec<usize>> {
     let pts = array_to_points(&points);
     let parsed = tour_settings(py, settings)?;
-    run_stoppable(py, parsed.time_limit, move |_stop| {
+    run_stoppable(py, parsed.time_limit, move |stop| {
         parsed.validate()?;
-        order_points(&pts, &parsed)
+        order_points(&pts, &parsed, stop)
     })
 }
 
@@ -58,9 +58,9 @@ pub fn order_matrix(
     let n = view.nrows();
     let d: Vec<f64> = view.iter().copied().collect();
     let parsed = tour_settings(py, settings)?;
-    run_stoppable(py, parsed.time_limit, move |_stop| {
+    run_stoppable(py, parsed.time_limit, move |stop| {
         parsed.validate()?;
-        core_order_matrix(&d, n, &parsed)
+        core_order_matrix(&d, n, &parsed, stop)
     })
 }
 

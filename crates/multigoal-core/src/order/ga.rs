@@ -12,7 +12,16 @@ use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::Result;
+use crate::order::matrix::DistanceMatrix;
 use crate::settings::GaSettings;
+use crate::termination::Termination;
+
+/// Smallest shortening of the best length that resets the stall count: below it a change is
+/// rounding noise.
+const IMPROVEMENT_EPS: f64 = 1e-12;
+
+/// Probability that a mutation is an inversion (else a swap).
+const INVERSION_RATE: f64 = 0.5;
 
 /// The population: `size` chromosomes of `m` genes each, stored flat, with their lengths.
 struct Population {
@@ -34,7 +43,10 @@ impl Population {
     }
 }
 
-/// Closed-tour length of a chromosome (goal 0 fixed first) on the distance matrix.
+/// Closed-tour length of a chromosome (goal 0 fixed first, not stored) on the distance matrix.
+/// Not [`crate::order::tour_length`]: the sum runs in its own order (leg from goal 0 plus the
+/// chromosome's own legs), and the rounding of that sum decides ties between equal tours, so
+/// changing it would change the tours the GA returns.
 fn length_of(genes: &[usize], d: &[f64], n: usize) -> f64 {
     let (Some(&first), Some(&last)) = (genes.first(), genes.last()) else { return 0.0 };
     d[first] + genes.windows(2).map(|w| d[w[0] * n + w[1]]).sum::<f64>() + d[last * n]
@@ -62,7 +74,7 @@ fn order_crossover(a: &[usize], b: &[usize], rng: &mut ChaCha8Rng, taken: &mut [
 fn mutate(genes: &mut [usize], rng: &mut ChaCha8Rng) {
     let m = genes.len();
     let (mut i, mut j) = (rng.random_range(0..m), rng.random_range(0..m));
-    if rng.random_bool(0.5) {
+    if rng.random_bool(INVERSION_RATE) {
         if i > j {
             std::mem::swap(&mut i, &mut j);
         }
@@ -130,16 +142,20 @@ fn breed(
     }
 }
 
-/// The GA tour over `n` goals under `dist`, starting at goal 0; seeded and deterministic.
+/// The GA tour over the goals of `d`, starting at goal 0; seeded and deterministic. `stop` is
+/// polled once per generation; a stopped run returns the best tour of its last generation.
 ///
 /// # Errors
 /// [`PlanError::InvalidParameter`] for invalid settings.
-pub fn ga_tour(n: usize, dist: &dyn Fn(usize, usize) -> f64, settings: &GaSettings, seed: u64) -> Result<Vec<usize>> {
+///
+/// [`PlanError::InvalidParameter`]: crate::error::PlanError::InvalidParameter
+pub fn ga_tour(d: &DistanceMatrix, settings: &GaSettings, seed: u64, stop: &Termination) -> Result<Vec<usize>> {
     settings.validate()?;
+    let n = d.len();
     if n <= 3 {
         return Ok((0..n).collect());
     }
-    let d: Vec<f64> = (0..n * n).map(|k| dist(k / n, k % n)).collect();
+    let d = d.as_slice();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut pop = random_population(n, settings.population, &d, &mut rng);
     let mut next = Population { genes: pop.genes.clone(), lengths: pop.lengths.clone(), m: pop.m };
@@ -148,10 +164,13 @@ pub fn ga_tour(n: usize, dist: &dyn Fn(usize, usize) -> f64, settings: &GaSettin
     let mut since = 0;
     let (generations, stall) = settings.budget(n);
     for _ in 0..generations {
+        if stop.stopped() {
+            break;
+        }
         breed(&pop, &mut next, settings, &d, n, &mut rng, &mut taken);
         std::mem::swap(&mut pop, &mut next);
         let gen_best = pop.lengths.iter().copied().fold(f64::INFINITY, f64::min);
-        if gen_best < best - 1e-12 {
+        if gen_best < best - IMPROVEMENT_EPS {
             best = gen_best;
             since = 0;
         } else {
@@ -173,6 +192,14 @@ mod tests {
     use crate::order::tour_length;
     use rand::RngExt;
 
+    fn matrix(n: usize, dist: impl Fn(usize, usize) -> f64) -> DistanceMatrix {
+        DistanceMatrix::new((0..n * n).map(|k| dist(k / n, k % n)).collect(), n).unwrap()
+    }
+
+    fn ga(n: usize, dist: impl Fn(usize, usize) -> f64, s: &GaSettings, seed: u64) -> Vec<usize> {
+        ga_tour(&matrix(n, dist), s, seed, &Termination::never()).unwrap()
+    }
+
     #[test]
     fn ga_finds_the_optimum_on_small_instances() {
         let mut rng = ChaCha8Rng::seed_from_u64(42);
@@ -181,7 +208,7 @@ mod tests {
             let pts: Vec<(f64, f64)> =
                 (0..n).map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0))).collect();
             let dist = |a: usize, b: usize| (pts[a].0 - pts[b].0).hypot(pts[a].1 - pts[b].1);
-            let tour = ga_tour(n, &dist, &GaSettings::default(), trial as u64).unwrap();
+            let tour = ga(n, dist, &GaSettings::default(), trial as u64);
             let mut sorted = tour.clone();
             sorted.sort_unstable();
             assert_eq!(sorted, (0..n).collect::<Vec<_>>());
@@ -200,15 +227,15 @@ mod tests {
     fn same_seed_same_tour() {
         let dist = |a: usize, b: usize| ((a * 7 % 11) as f64 - (b * 7 % 11) as f64).abs() + 1.0;
         let s = GaSettings::default();
-        assert_eq!(ga_tour(10, &dist, &s, 5).unwrap(), ga_tour(10, &dist, &s, 5).unwrap());
+        assert_eq!(ga(10, dist, &s, 5), ga(10, dist, &s, 5));
     }
 
     #[test]
     fn bad_settings_are_refused() {
         let dist = |_: usize, _: usize| 1.0;
         let bad = GaSettings { population: 1, ..GaSettings::default() };
-        assert!(ga_tour(5, &dist, &bad, 0).is_err());
+        assert!(ga_tour(&matrix(5, dist), &bad, 0, &Termination::never()).is_err());
         let bad = GaSettings { mutation_rate: 1.5, ..GaSettings::default() };
-        assert!(ga_tour(5, &dist, &bad, 0).is_err());
+        assert!(ga_tour(&matrix(5, dist), &bad, 0, &Termination::never()).is_err());
     }
 }

@@ -10,8 +10,8 @@
 //! 3. Iterated local search: a random segment-swap kick (the double bridge, which no sequence
 //!    of improving 2-opt moves undoes) on a short stretch of the tour, local search from the
 //!    six goals it touched, and the result is kept when it is not longer. The run stops after
-//!    `max_stall_kicks` kicks in a row without improvement, after `max_kicks` kicks, or at the
-//!    time limit.
+//!    `max_stall_kicks` kicks in a row without improvement, after `max_kicks` kicks, or when
+//!    the [`Termination`] (with the time limit of the settings on top) says to stop.
 //!
 //! The tour is an array with a position index; a 2-opt move reverses the shorter of the two
 //! paths, and an Or-opt move is done as two or three such reversals. Wall time is only read to
@@ -19,100 +19,92 @@
 //! seed alone.
 
 use std::collections::VecDeque;
-use std::time::{Duration, Instant};
 
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::error::Result;
-use crate::order::held_karp::{check_matrix, held_karp};
+use crate::order::held_karp::held_karp;
+use crate::order::matrix::DistanceMatrix;
+use crate::order::moves::MAX_OR_SEGMENT;
 use crate::order::nearest::nearest_neighbour;
+use crate::order::tour_length;
 use crate::settings::LocalSearchSettings;
+use crate::termination::{Termination, POLL_EVERY};
 
-/// Longest segment an Or-opt move relocates.
-const MAX_OR_SEGMENT: usize = 3;
+/// Kicks between two polls of the [`Termination`]: a kick and its repair take microseconds.
+const KICKS_PER_POLL: usize = 16;
+
+/// Relative size of the smallest gain that counts (per goal, of the initial tour length), and
+/// of the tolerance of the acceptance: below it a change is rounding noise.
+const RELATIVE_EPS: f64 = 1e-12;
 
 /// Longest of the two segments a kick swaps: short kicks keep the perturbation local, so the
 /// local search that follows only has a few goals to repair.
 const MAX_KICK_SEGMENT: usize = 50;
 
-/// A short closed tour over `n` goals under the row-major distance matrix `d` (`d[i * n + j]`),
-/// starting at goal 0; never longer than the nearest-neighbour tour.
+/// A short closed tour over the goals of `d`, starting at goal 0; never longer than the
+/// nearest-neighbour tour. `stop`, with `settings.time_limit_ms` on top, ends the kicks (and
+/// the local search) early; the best tour found so far is returned.
 ///
 /// The matrix should be symmetric; an asymmetric one is searched under the mean of both
 /// directions and the tour is returned in its shorter direction.
 ///
 /// ```
 /// use multigoal_core::order::local_search::improve_tour;
+/// use multigoal_core::order::matrix::DistanceMatrix;
 /// use multigoal_core::settings::LocalSearchSettings;
+/// use multigoal_core::termination::Termination;
 /// // Eight goals on a line, listed out of order: the best tour sweeps out and back.
 /// let xs: [f64; 8] = [0.0, 5.0, 2.0, 7.0, 1.0, 6.0, 3.0, 4.0];
-/// let d: Vec<f64> = (0..64).map(|k| (xs[k / 8] - xs[k % 8]).abs()).collect();
+/// let d = DistanceMatrix::new((0..64).map(|k| (xs[k / 8] - xs[k % 8]).abs()).collect(), 8).unwrap();
 /// let s = LocalSearchSettings { max_kicks: Some(100), ..LocalSearchSettings::default() };
-/// let tour = improve_tour(&d, 8, &s).unwrap();
-/// assert_eq!(multigoal_core::order::tour_length(&tour, |a, b| d[a * 8 + b]), 14.0);
+/// let tour = improve_tour(&d, &s, &Termination::never()).unwrap();
+/// assert_eq!(multigoal_core::order::tour_length(&tour, |a, b| d.get(a, b)), 14.0);
 /// ```
 ///
 /// # Errors
-/// [`PlanError::InvalidParameter`] for invalid settings, or when `d` is not an `n` x `n`
-/// matrix of finite, non-negative entries (`distances`).
-pub fn improve_tour(d: &[f64], n: usize, settings: &LocalSearchSettings) -> Result<Vec<usize>> {
+/// [`PlanError::InvalidParameter`] for invalid settings.
+///
+/// [`PlanError::InvalidParameter`]: crate::error::PlanError::InvalidParameter
+pub fn improve_tour(d: &DistanceMatrix, settings: &LocalSearchSettings, stop: &Termination) -> Result<Vec<usize>> {
     settings.validate()?;
-    check_matrix(d, n)?;
+    let n = d.len();
     if n <= 3 {
-        return held_karp(d, n, 3);
+        return held_karp(d, 3, stop);
     }
-    let start = Instant::now();
-    let w: Vec<f64> = (0..n * n).map(|k| 0.5 * (d[k] + d[(k % n) * n + k / n])).collect();
+    let stop = stop.at_most_ms(settings.time_limit_ms);
+    let raw = d.as_slice();
+    let w = DistanceMatrix::derived((0..n * n).map(|k| 0.5 * (raw[k] + raw[(k % n) * n + k / n])).collect(), n);
     let k = settings.neighbours.min(n - 1);
-    let neigh = neighbour_lists(&w, n, k);
-    let greedy = greedy_edge(&w, n, &neigh, k);
-    let nearest = nearest_neighbour(n, |a, b| w[a * n + b]);
-    let initial = if closed_length(&greedy, &w, n) <= closed_length(&nearest, &w, n) { greedy } else { nearest };
-    let mut search = Search::new(w, n, neigh, k, initial);
-    search.run(settings, start);
-    Ok(orient(search.best, d, n))
-}
-
-/// Closed length of `order` under the matrix `m`.
-fn closed_length(order: &[usize], m: &[f64], n: usize) -> f64 {
-    crate::order::tour_length(order, |a, b| m[a * n + b])
+    let neigh = w.neighbour_lists(k);
+    let greedy = greedy_edge(&w, &neigh, k);
+    let nearest = nearest_neighbour(n, |a, b| w.get(a, b));
+    let initial = if tour_length(&greedy, |a, b| w.get(a, b)) <= tour_length(&nearest, |a, b| w.get(a, b)) {
+        greedy
+    } else {
+        nearest
+    };
+    let mut search = Search::new(w, neigh, k, initial);
+    search.run(settings, &stop);
+    Ok(orient(search.best, d))
 }
 
 /// The tour rotated to start at goal 0, in its shorter direction under `d`; between two
 /// directions of equal length (any symmetric matrix) the one whose second goal has the lower
 /// index, so that the answer does not hang on rounding.
-fn orient(mut order: Vec<usize>, d: &[f64], n: usize) -> Vec<usize> {
+fn orient(mut order: Vec<usize>, d: &DistanceMatrix) -> Vec<usize> {
     let zero = order.iter().position(|&g| g == 0).unwrap_or(0);
     order.rotate_left(zero);
     let mut backward = order.clone();
     backward[1..].reverse();
-    let (f, b) = (closed_length(&order, d, n), closed_length(&backward, d, n));
-    let tol = 1e-12 * f.max(b);
+    let (f, b) = (tour_length(&order, |a, b| d.get(a, b)), tour_length(&backward, |a, b| d.get(a, b)));
+    let tol = RELATIVE_EPS * f.max(b);
     if b < f - tol || (b <= f + tol && backward[1] < order[1]) {
         backward
     } else {
         order
     }
-}
-
-/// The `k` nearest other goals of every goal, nearest first (ties to the lower index), flat.
-fn neighbour_lists(w: &[f64], n: usize, k: usize) -> Vec<usize> {
-    let mut lists = Vec::with_capacity(n * k);
-    let mut others: Vec<usize> = Vec::with_capacity(n);
-    for i in 0..n {
-        let row = &w[i * n..(i + 1) * n];
-        let by_distance = |a: &usize, b: &usize| row[*a].total_cmp(&row[*b]).then(a.cmp(b));
-        others.clear();
-        others.extend((0..n).filter(|&j| j != i));
-        if k < others.len() {
-            others.select_nth_unstable_by(k, by_distance);
-            others.truncate(k);
-        }
-        others.sort_unstable_by(by_distance);
-        lists.extend_from_slice(&others);
-    }
-    lists
 }
 
 /// No goal: a free side in [`greedy_edge`].
@@ -131,14 +123,15 @@ fn find(root: &mut [usize], mut x: usize) -> usize {
 /// have a free side and it closes no cycle; the fragments are then chained, each to the nearest
 /// free end of another. Usually some 15-20 % above the optimum, against about 25 % for the
 /// nearest-neighbour tour, which leaves the local search less to do.
-fn greedy_edge(w: &[f64], n: usize, neigh: &[usize], k: usize) -> Vec<usize> {
+fn greedy_edge(w: &DistanceMatrix, neigh: &[usize], k: usize) -> Vec<usize> {
+    let n = w.len();
     let mut edges: Vec<(usize, usize)> = Vec::with_capacity(n * k);
     for i in 0..n {
         for &j in &neigh[i * k..(i + 1) * k] {
             edges.push((i.min(j), i.max(j)));
         }
     }
-    edges.sort_unstable_by(|a, b| w[a.0 * n + a.1].total_cmp(&w[b.0 * n + b.1]).then(a.cmp(b)));
+    edges.sort_unstable_by(|a, b| w.get(a.0, a.1).total_cmp(&w.get(b.0, b.1)).then(a.cmp(b)));
     edges.dedup();
     let mut adj = vec![[NONE; 2]; n];
     let mut root: Vec<usize> = (0..n).collect();
@@ -170,7 +163,7 @@ fn greedy_edge(w: &[f64], n: usize, neigh: &[usize], k: usize) -> Vec<usize> {
                 None => break,
             }
         }
-        let row = &w[cur * n..(cur + 1) * n];
+        let row = w.row(cur);
         let free = (0..n).filter(|&g| !visited[g] && adj[g][1] == NONE).min_by(|&a, &b| row[a].total_cmp(&row[b]));
         match free {
             Some(g) => end = g,
@@ -271,7 +264,7 @@ enum Move {
 
 /// State of one run: matrix, candidate lists, the current and the best tour.
 struct Search {
-    w: Vec<f64>,
+    w: DistanceMatrix,
     n: usize,
     neigh: Vec<usize>,
     k: usize,
@@ -283,11 +276,16 @@ struct Search {
     best: Vec<usize>,
     /// Scratch space of the kick.
     stretch: Vec<usize>,
+    /// Pops of the queue since the start, to poll the [`Termination`] every [`POLL_EVERY`].
+    pops: usize,
+    /// The [`Termination`] said to stop: the local search left the queue.
+    halted: bool,
 }
 
 impl Search {
-    fn new(w: Vec<f64>, n: usize, neigh: Vec<usize>, k: usize, initial: Vec<usize>) -> Self {
-        let eps = (1e-12 * closed_length(&initial, &w, n) / n as f64).max(f64::MIN_POSITIVE);
+    fn new(w: DistanceMatrix, neigh: Vec<usize>, k: usize, initial: Vec<usize>) -> Self {
+        let n = w.len();
+        let eps = (RELATIVE_EPS * tour_length(&initial, |a, b| w.get(a, b)) / n as f64).max(f64::MIN_POSITIVE);
         let best = initial.clone();
         Self {
             w,
@@ -300,11 +298,13 @@ impl Search {
             eps,
             best,
             stretch: Vec::new(),
+            pops: 0,
+            halted: false,
         }
     }
 
     fn dist(&self, a: usize, b: usize) -> f64 {
-        self.w[a * self.n + b]
+        self.w.get(a, b)
     }
 
     fn candidates(&self, g: usize) -> &[usize] {
@@ -319,25 +319,24 @@ impl Search {
     }
 
     /// Local search, kicks, acceptance; leaves the best tour found in `self.best`.
-    fn run(&mut self, settings: &LocalSearchSettings, start: Instant) {
-        let limit = Duration::try_from_secs_f64(settings.time_limit_ms / 1000.0).unwrap_or(Duration::MAX);
+    fn run(&mut self, settings: &LocalSearchSettings, stop: &Termination) {
         let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
         for i in 0..self.n {
             self.push(self.tour.order[i]);
         }
-        self.local_search();
-        let mut current = closed_length(&self.tour.order, &self.w, self.n);
+        self.local_search(stop);
+        let mut current = tour_length(&self.tour.order, |a, b| self.w.get(a, b));
         let mut best = current;
         self.best.copy_from_slice(&self.tour.order);
         let mut saved = Tour { order: self.tour.order.clone(), pos: self.tour.pos.clone() };
-        let tol = 1e-12 * current.max(f64::MIN_POSITIVE);
+        let tol = RELATIVE_EPS * current.max(f64::MIN_POSITIVE);
         let (mut kicks, mut stall) = (0usize, 0usize);
         while stall < settings.max_stall_kicks && settings.max_kicks.is_none_or(|m| kicks < m) {
-            if kicks % 16 == 0 && start.elapsed() >= limit {
+            if self.halted || (kicks % KICKS_PER_POLL == 0 && stop.stopped()) {
                 break;
             }
             kicks += 1;
-            let delta = self.kick(&mut rng) - self.local_search();
+            let delta = self.kick(&mut rng) - self.local_search(stop);
             if delta <= tol {
                 // Not longer: keep it, also on a plateau, so the walk can cross it.
                 current += delta;
@@ -357,11 +356,17 @@ impl Search {
         }
     }
 
-    /// Applies improving moves from the queued goals until none is left; returns the gain.
-    fn local_search(&mut self) -> f64 {
+    /// Applies improving moves from the queued goals until none is left or `stop` says to
+    /// stop (then [`Search::halted`] is set); returns the gain.
+    fn local_search(&mut self, stop: &Termination) -> f64 {
         let mut gain = 0.0;
         while let Some(g) = self.queue.pop_front() {
             self.queued[g] = false;
+            self.pops += 1;
+            if self.pops % POLL_EVERY == 0 && stop.stopped() {
+                self.halted = true;
+                break;
+            }
             if let Some((mv, g_mv)) = self.best_move(g) {
                 gain += g_mv;
                 self.apply(mv);
@@ -513,7 +518,12 @@ impl Search {
 mod tests {
     use super::*;
     use crate::error::PlanError;
-    use crate::order::tour_length;
+
+    /// [`improve_tour`] on a raw matrix, checked as [`crate::order::order_matrix`] does.
+    fn ls(d: &[f64], n: usize, s: &LocalSearchSettings) -> Result<Vec<usize>> {
+        s.validate()?;
+        improve_tour(&DistanceMatrix::new(d.to_vec(), n)?, s, &Termination::never())
+    }
 
     fn euclidean(pts: &[(f64, f64)]) -> Vec<f64> {
         let n = pts.len();
@@ -546,7 +556,7 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(1);
         for n in (0..12).chain([20, 57, 120]) {
             let d = euclidean(&random_points(n, &mut rng));
-            let tour = improve_tour(&d, n, &settings(300, n as u64)).unwrap();
+            let tour = ls(&d, n, &settings(300, n as u64)).unwrap();
             assert_tour(&tour, n);
             let nn = nearest_neighbour(n, |a, b| d[a * n + b]);
             assert!(length(&tour, &d, n) <= length(&nn, &d, n) + 1e-9, "n = {n}");
@@ -559,7 +569,7 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(2);
         let n = 200;
         let d = euclidean(&random_points(n, &mut rng));
-        let tour = improve_tour(&d, n, &settings(0, 0)).unwrap();
+        let tour = ls(&d, n, &settings(0, 0)).unwrap();
         assert_tour(&tour, n);
         let nn = nearest_neighbour(n, |a, b| d[a * n + b]);
         assert!(length(&tour, &d, n) < 0.95 * length(&nn, &d, n));
@@ -571,7 +581,7 @@ mod tests {
         for trial in 0..150 {
             let n = 4 + trial % 6;
             let d = euclidean(&random_points(n, &mut rng));
-            let tour = improve_tour(&d, n, &settings(200, trial as u64)).unwrap();
+            let tour = ls(&d, n, &settings(200, trial as u64)).unwrap();
             assert_tour(&tour, n);
             let opt = crate::order::testing::brute_force(&d, n);
             let got = length(&tour, &d, n);
@@ -585,8 +595,8 @@ mod tests {
         let n = 80;
         let d = euclidean(&random_points(n, &mut rng));
         let s = settings(2000, 9);
-        let first = improve_tour(&d, n, &s).unwrap();
-        assert_eq!(first, improve_tour(&d, n, &s).unwrap());
+        let first = ls(&d, n, &s).unwrap();
+        assert_eq!(first, ls(&d, n, &s).unwrap());
     }
 
     #[test]
@@ -602,7 +612,7 @@ mod tests {
             })
             .collect();
         let d = euclidean(&pts);
-        let tour = improve_tour(&d, n, &settings(2000, 5)).unwrap();
+        let tour = ls(&d, n, &settings(2000, 5)).unwrap();
         assert_tour(&tour, n);
         for w in tour.windows(2) {
             let step = (at[w[1]] + n - at[w[0]]) % n;
@@ -620,7 +630,7 @@ mod tests {
         }
         let d = euclidean(&pts);
         for seed in 0..3 {
-            let tour = improve_tour(&d, 36, &settings(3000, seed)).unwrap();
+            let tour = ls(&d, 36, &settings(3000, seed)).unwrap();
             assert_tour(&tour, 36);
             assert!((length(&tour, &d, 36) - 36.0).abs() < 1e-9, "seed {seed}: {}", length(&tour, &d, 36));
         }
@@ -631,11 +641,11 @@ mod tests {
         // All goals in one place, and goals stacked two by two on a line.
         let n = 12;
         let zero = vec![0.0; n * n];
-        let tour = improve_tour(&zero, n, &settings(500, 0)).unwrap();
+        let tour = ls(&zero, n, &settings(500, 0)).unwrap();
         assert_tour(&tour, n);
         let pts: Vec<(f64, f64)> = (0..n).map(|i| ((i / 2) as f64, 0.0)).collect();
         let d = euclidean(&pts);
-        let tour = improve_tour(&d, n, &settings(500, 0)).unwrap();
+        let tour = ls(&d, n, &settings(500, 0)).unwrap();
         assert_tour(&tour, n);
         assert!((length(&tour, &d, n) - 10.0).abs() < 1e-9);
     }
@@ -645,7 +655,7 @@ mod tests {
         let n = 6;
         let mut d = vec![1.0; n * n];
         d[n + 4] = f64::INFINITY;
-        let err = improve_tour(&d, n, &LocalSearchSettings::default()).unwrap_err();
+        let err = ls(&d, n, &LocalSearchSettings::default()).unwrap_err();
         match err {
             PlanError::InvalidParameter { name, message } => {
                 assert_eq!(name, "distances");
@@ -654,14 +664,14 @@ mod tests {
             other => panic!("unexpected error {other:?}"),
         }
         d[n + 4] = f64::NAN;
-        assert!(improve_tour(&d, n, &LocalSearchSettings::default()).is_err());
+        assert!(ls(&d, n, &LocalSearchSettings::default()).is_err());
         let d = vec![1.0; n * n];
         for bad in [
             LocalSearchSettings { time_limit_ms: 0.0, ..LocalSearchSettings::default() },
             LocalSearchSettings { time_limit_ms: f64::NAN, ..LocalSearchSettings::default() },
             LocalSearchSettings { neighbours: 0, ..LocalSearchSettings::default() },
         ] {
-            assert!(matches!(improve_tour(&d, n, &bad), Err(PlanError::InvalidParameter { .. })), "{bad:?}");
+            assert!(matches!(ls(&d, n, &bad), Err(PlanError::InvalidParameter { .. })), "{bad:?}");
         }
     }
 
@@ -672,19 +682,20 @@ mod tests {
         for n in 4..12 {
             let d = euclidean(&random_points(n, &mut rng));
             let k = n - 1;
-            let neigh = neighbour_lists(&d, n, k);
-            let mut s = Search::new(d.clone(), n, neigh, k, (0..n).collect());
+            let dm = DistanceMatrix::new(d.clone(), n).unwrap();
+            let neigh = dm.neighbour_lists(k);
+            let mut s = Search::new(dm.clone(), neigh, k, (0..n).collect());
             for _ in 0..200 {
                 let a = rng.random_range(0..n);
-                let before = closed_length(&s.tour.order, &d, n);
+                let before = tour_length(&s.tour.order, |a, b| dm.get(a, b));
                 if let Some((mv, gain)) = s.best_move(a) {
                     s.apply(mv);
-                    let after = closed_length(&s.tour.order, &d, n);
+                    let after = tour_length(&s.tour.order, |a, b| dm.get(a, b));
                     assert!((before - after - gain).abs() < 1e-9, "n = {n}, {mv:?}");
                 }
-                let before = closed_length(&s.tour.order, &d, n);
+                let before = tour_length(&s.tour.order, |a, b| dm.get(a, b));
                 let delta = s.kick(&mut rng);
-                let after = closed_length(&s.tour.order, &d, n);
+                let after = tour_length(&s.tour.order, |a, b| dm.get(a, b));
                 assert!((after - before - delta).abs() < 1e-9, "n = {n}: kick");
                 for (i, &g) in s.tour.order.iter().enumerate() {
                     assert_eq!(s.tour.pos[g], i);
@@ -693,103 +704,14 @@ mod tests {
         }
     }
 
-    /// A TSPLIB EUC_2D instance: name, coordinates, optimal tour length (rounded metric).
-    type Instance = (String, Vec<(f64, f64)>, f64);
-
-    fn read_tsplib() -> Option<Vec<Instance>> {
-        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/tsplib");
-        let optima = [
-            ("eil51", 426.0),
-            ("berlin52", 7542.0),
-            ("st70", 675.0),
-            ("eil76", 538.0),
-            ("kroA100", 21282.0),
-            ("rd100", 7910.0),
-            ("eil101", 629.0),
-            ("ch150", 6528.0),
-        ];
-        let mut out = Vec::new();
-        for (name, opt) in optima {
-            let text = std::fs::read_to_string(dir.join(format!("{name}.tsp"))).ok()?;
-            let pts = text
-                .lines()
-                .skip_while(|l| !l.starts_with("NODE_COORD_SECTION"))
-                .skip(1)
-                .take_while(|l| !l.trim().is_empty() && !l.starts_with("EOF"))
-                .map(|l| {
-                    let f: Vec<f64> = l.split_whitespace().map(|x| x.parse().unwrap()).collect();
-                    (f[1], f[2])
-                })
-                .collect();
-            out.push((name.to_string(), pts, opt));
-        }
-        Some(out)
-    }
-
-    /// TSPLIB EUC_2D distance: the Euclidean distance rounded to the nearest integer.
-    fn nint_matrix(pts: &[(f64, f64)]) -> Vec<f64> {
-        euclidean(pts).into_iter().map(|x| (x + 0.5).floor()).collect()
-    }
-
-    /// Gap to the TSPLIB optimum, per instance and seed, with default settings. Run with
-    /// `cargo test --release -p multigoal-core --lib -- --ignored --nocapture tsplib`.
     #[test]
-    #[ignore = "measurement; needs ../shared/data/tsplib next to the project"]
-    #[allow(clippy::print_stdout)]
-    fn tsplib_gaps() {
-        let Some(instances) = read_tsplib() else {
-            println!("TSPLIB folder not found, skipped");
-            return;
-        };
-        let seeds: u64 = std::env::var("TSPLIB_SEEDS").ok().and_then(|s| s.parse().ok()).unwrap_or(5);
-        for rounded in [false, true] {
-            println!(
-                "\nsearch on {} distances, tour measured with nint; {seeds} seeds (0..{seeds})",
-                if rounded { "nint-rounded" } else { "unrounded Euclidean" }
-            );
-            println!("| instance | n | optimum | seed 0 length | seed 0 unrounded | seed 0 gap % | seed 0 ms | mean gap % | worst gap % | mean ms | max ms |");
-            println!("|---|---|---|---|---|---|---|---|---|---|---|");
-            let (mut all_gap, mut worst_all, mut count) = (0.0, 0.0f64, 0.0);
-            for (name, pts, opt) in &instances {
-                let n = pts.len();
-                let d = if rounded { nint_matrix(pts) } else { euclidean(pts) };
-                let nint = nint_matrix(pts);
-                let exact = euclidean(pts);
-                let (mut first, mut sum_gap, mut worst, mut sum_ms, mut max_ms) =
-                    ((0.0, 0.0, 0.0, 0.0), 0.0, 0.0f64, 0.0, 0.0f64);
-                for seed in 0..seeds {
-                    let s = LocalSearchSettings { seed, ..LocalSearchSettings::default() };
-                    let t0 = Instant::now();
-                    let tour = improve_tour(&d, n, &s).unwrap();
-                    let ms = t0.elapsed().as_secs_f64() * 1000.0;
-                    assert_tour(&tour, n);
-                    let len = length(&tour, &nint, n);
-                    let gap = 100.0 * (len - opt) / opt;
-                    if seed == 0 {
-                        first = (len, length(&tour, &exact, n), gap, ms);
-                    }
-                    sum_gap += gap;
-                    worst = worst.max(gap);
-                    sum_ms += ms;
-                    max_ms = max_ms.max(ms);
-                }
-                let k = seeds as f64;
-                all_gap += sum_gap;
-                count += k;
-                worst_all = worst_all.max(worst);
-                println!(
-                    "| {name} | {n} | {opt} | {} | {:.2} | {:.2} | {:.0} | {:.2} | {:.2} | {:.0} | {:.0} |",
-                    first.0,
-                    first.1,
-                    first.2,
-                    first.3,
-                    sum_gap / k,
-                    worst,
-                    sum_ms / k,
-                    max_ms
-                );
-            }
-            println!("mean gap {:.3} %, worst {:.2} %", all_gap / count, worst_all);
-        }
+    fn a_stopped_run_returns_a_valid_tour() {
+        let mut rng = ChaCha8Rng::seed_from_u64(10);
+        let n = 300;
+        let d = DistanceMatrix::new(euclidean(&random_points(n, &mut rng)), n).unwrap();
+        let tour = improve_tour(&d, &settings(1000, 0), &Termination::within_seconds(Some(0.0))).unwrap();
+        assert_tour(&tour, n);
+        let nn = nearest_neighbour(n, |a, b| d.get(a, b));
+        assert!(tour_length(&tour, |a, b| d.get(a, b)) <= tour_length(&nn, |a, b| d.get(a, b)) + 1e-9);
     }
 }

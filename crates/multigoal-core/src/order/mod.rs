@@ -6,6 +6,8 @@ pub mod ga;
 pub mod geodesic;
 pub mod held_karp;
 pub mod local_search;
+pub mod matrix;
+pub mod moves;
 pub mod nearest;
 
 use crate::cell::{Cell, Point};
@@ -14,11 +16,13 @@ use crate::map::collision::CollisionModel;
 use crate::options::{Distance, Order};
 use crate::order::ga::ga_tour;
 use crate::order::geodesic::geodesic_matrix;
-use crate::order::held_karp::held_karp;
+use crate::order::held_karp::{check_limit, held_karp};
 use crate::order::local_search::improve_tour;
+use crate::order::matrix::DistanceMatrix;
 use crate::order::nearest::nearest_neighbour;
 use crate::settings::LocalSearchSettings;
 use crate::settings::TourSettings;
+use crate::termination::Termination;
 
 /// Row-major n x n straight-line distances between points.
 pub fn euclidean_matrix(points: &[Point]) -> Vec<f64> {
@@ -34,20 +38,29 @@ pub fn distance_matrix(model: &CollisionModel, goals: &[Cell], distance: Distanc
     }
 }
 
-/// The closed tour from goal 0 over a row-major n x n distance matrix.
+/// The closed tour from goal 0 over a row-major n x n distance matrix. `stop` ends the GA,
+/// the exact table and the local search early, each with the best tour it has.
+///
+/// The exact and the `best` orders need finite, non-negative distances; the others take any
+/// (an unreachable goal is at infinite distance).
 ///
 /// # Errors
-/// Invalid settings, or more goals than `exact` accepts.
-pub fn order_matrix(d: &[f64], n: usize, settings: &TourSettings) -> Result<Vec<usize>> {
+/// Invalid settings, more goals than `exact` accepts, or a matrix that is not n x n (or not
+/// finite and non-negative where that is needed).
+pub fn order_matrix(d: &[f64], n: usize, settings: &TourSettings, stop: &Termination) -> Result<Vec<usize>> {
     let dist = |a: usize, b: usize| d[a * n + b];
     match settings.order {
         Order::Given => Ok((0..n).collect()),
         Order::Nearest => Ok(nearest_neighbour(n, dist)),
-        Order::Ga => ga_tour(n, &dist, &settings.ga, settings.seed),
-        Order::Exact => held_karp(d, n, settings.exact_order_limit),
+        Order::Ga => ga_tour(&DistanceMatrix::square(d.to_vec(), n)?, &settings.ga, settings.seed, stop),
+        Order::Exact => {
+            check_limit(n, settings.exact_order_limit)?;
+            held_karp(&DistanceMatrix::new(d.to_vec(), n)?, settings.exact_order_limit, stop)
+        }
         Order::Best => {
             let ls = LocalSearchSettings { seed: settings.seed, ..settings.local_search };
-            improve_tour(d, n, &ls)
+            ls.validate()?;
+            improve_tour(&DistanceMatrix::new(d.to_vec(), n)?, &ls, stop)
         }
     }
 }
@@ -56,9 +69,9 @@ pub fn order_matrix(d: &[f64], n: usize, settings: &TourSettings) -> Result<Vec<
 ///
 /// # Errors
 /// As [`order_matrix`].
-pub fn order_points(points: &[Point], settings: &TourSettings) -> Result<Vec<usize>> {
+pub fn order_points(points: &[Point], settings: &TourSettings, stop: &Termination) -> Result<Vec<usize>> {
     crate::problem::goals::check_goal_count(points.len())?;
-    order_matrix(&euclidean_matrix(points), points.len(), settings)
+    order_matrix(&euclidean_matrix(points), points.len(), settings, stop)
 }
 
 /// Length of the closed tour `order` under the distance `dist`.

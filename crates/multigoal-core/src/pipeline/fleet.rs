@@ -23,6 +23,7 @@ fn routes(
     goals: &[Cell],
     starts: &[Cell],
     settings: &FleetSettings,
+    stop: &Termination,
 ) -> Result<Vec<Vec<usize>>> {
     let (m, n) = (starts.len(), goals.len());
     let nodes: Vec<Cell> = starts.iter().chain(goals).copied().collect();
@@ -40,6 +41,7 @@ fn routes(
                     &sub,
                     n + 1,
                     &TourSettings { seed: settings.tour.seed.wrapping_add(r as u64), ..settings.tour },
+                    stop,
                 )?;
                 Ok(tour[1..].iter().map(|&k| k - 1).collect())
             })
@@ -51,7 +53,7 @@ fn routes(
                 seed: settings.tour.seed,
                 ..AllocateSettings::default()
             };
-            Ok(allocate(&d, m, n, &alloc)?.routes)
+            Ok(allocate(&d, m, n, &alloc, stop)?.routes)
         }
     }
 }
@@ -126,7 +128,7 @@ pub fn plan_fleet_tours(problem: &FleetProblem, stop: &Termination) -> Result<To
     let (model, goals, starts, settings) = (problem.model(), problem.goals(), problem.starts(), problem.settings());
     let radius = problem.radius();
     let t_order = Instant::now();
-    let routes = routes(model, goals, starts, settings)?;
+    let routes = routes(model, goals, starts, settings, stop)?;
     let order_ms = elapsed_ms(t_order);
     let t_paths = Instant::now();
     let mut planners = SegmentPlanners::new(model);

@@ -25,7 +25,7 @@ pub fn plan_tour(problem: &TourProblem, stop: &Termination) -> Result<TourPlan> 
     let d = distance_matrix(model, goals, settings.distance);
     let distances_ms = elapsed_ms(t_distances);
     let t_order = Instant::now();
-    let order = order_matrix(&d, goals.len(), settings)?;
+    let order = order_matrix(&d, goals.len(), settings, stop)?;
     let mut timings = Timings { distances_ms, order_ms: elapsed_ms(t_order), ..Timings::default() };
     let mut planners = SegmentPlanners::new(model);
     let mut segments = Vec::with_capacity(order.len());
