@@ -157,7 +157,7 @@ pub fn ga_tour(d: &DistanceMatrix, settings: &GaSettings, seed: u64, stop: &Term
     }
     let d = d.as_slice();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    let mut pop = random_population(n, settings.population, &d, &mut rng);
+    let mut pop = random_population(n, settings.population, d, &mut rng);
     let mut next = Population { genes: pop.genes.clone(), lengths: pop.lengths.clone(), m: pop.m };
     let mut taken = vec![false; n];
     let mut best = pop.lengths.iter().copied().fold(f64::INFINITY, f64::min);
@@ -167,7 +167,7 @@ pub fn ga_tour(d: &DistanceMatrix, settings: &GaSettings, seed: u64, stop: &Term
         if stop.stopped() {
             break;
         }
-        breed(&pop, &mut next, settings, &d, n, &mut rng, &mut taken);
+        breed(&pop, &mut next, settings, d, n, &mut rng, &mut taken);
         std::mem::swap(&mut pop, &mut next);
         let gen_best = pop.lengths.iter().copied().fold(f64::INFINITY, f64::min);
         if gen_best < best - IMPROVEMENT_EPS {
