@@ -14,6 +14,20 @@ const BLINK: f64 = 0.1;
 /// Probability that a ruin removes the whole route of its first goal (when it is short).
 const WHOLE_ROUTE: f64 = 0.2;
 
+/// A ruin removes at most one goal in this many (plus [`RUIN_EXTRA`]): large enough to move
+/// a cluster between routes, small enough that the recreate step stays cheap.
+const RUIN_SHARE: usize = 5;
+
+/// Goals a ruin may remove on top of the share of [`RUIN_SHARE`].
+const RUIN_EXTRA: usize = 3;
+
+/// A ruin may always remove this many goals (when there are that many), however few goals
+/// there are.
+const RUIN_FLOOR: usize = 8;
+
+/// A whole route is removed only if it has at most this many times the largest ruin.
+const WHOLE_ROUTE_FACTOR: usize = 2;
+
 /// Even odds: of seeding a makespan ruin on the longest route, and of reinserting the removed
 /// goals in random order (else farthest from their nearest start first).
 const HALF: f64 = 0.5;
@@ -67,7 +81,7 @@ impl Instance<'_> {
     /// Removes a random goal and some of its nearest goals and inserts them again; returns the
     /// goals to start the local search from.
     pub(super) fn ruin_recreate(&self, st: &mut State, rng: &mut ChaCha8Rng) -> Vec<usize> {
-        let max_q = (self.n / 5 + 3).max(self.n.min(8)).min(self.kg + 1).min(self.n);
+        let max_q = (self.n / RUIN_SHARE + RUIN_EXTRA).max(self.n.min(RUIN_FLOOR)).min(self.kg + 1).min(self.n);
         let q = rng.random_range(1..=max_q);
         let longest = Self::top(&st.lengths)[0].1;
         let seed = if self.objective == Objective::Makespan
@@ -80,7 +94,7 @@ impl Instance<'_> {
             rng.random_range(0..self.n)
         };
         let whole = &st.routes[st.owner[seed]];
-        let mut removed = if whole.len() <= 2 * max_q && rng.random_bool(WHOLE_ROUTE) {
+        let mut removed = if whole.len() <= WHOLE_ROUTE_FACTOR * max_q && rng.random_bool(WHOLE_ROUTE) {
             whole.clone()
         } else {
             let mut removed = vec![seed];
