@@ -23,8 +23,12 @@ demo: install
 rust-test:
 	cargo test -q -p multigoal-core
 
-lint:
+# ruff and mypy come with the `test` extra (make install).
+lint: install
 	cargo clippy -q --workspace --all-targets -- -D warnings
+	cargo fmt --all --check
+	$(VENV)/bin/ruff check .
+	$(VENV)/bin/mypy python/multigoal
 	@if cargo tree -p multigoal-core -e normal | grep -qE 'pyo3|numpy'; then \
 		echo "multigoal-core must not depend on pyo3 or numpy"; exit 1; fi
 

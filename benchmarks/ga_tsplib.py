@@ -141,7 +141,8 @@ def main(argv: list[str] | None = None) -> int:
     settings = {**GA_DEFAULTS, **ga}
     print(f"GA on TSPLIB ({TSPLIB_DIR_SHOWN}), seeds 0..{args.seeds - 1}, settings "
           + ", ".join(f"{k}={v}" for k, v in settings.items()))
-    print("Lengths use EUC_2D rounding; gap % = 100 * (length - optimum) / optimum; NN = nearest neighbour from node 1.")
+    print("Lengths use EUC_2D rounding; gap % = 100 * (length - optimum) / optimum; "
+          "NN = nearest neighbour from node 1.")
     print()
     print(markdown_table(rows))
     if args.json is not None:

@@ -33,6 +33,7 @@ Usage::
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 import statistics
@@ -166,7 +167,7 @@ class PathfindingAstar:
         path = raw[0]
         if not path:
             return 0.0 if start == goal else math.nan
-        return math.fsum(SQRT2 if a.x != b.x and a.y != b.y else 1.0 for a, b in zip(path, path[1:]))
+        return math.fsum(SQRT2 if a.x != b.x and a.y != b.y else 1.0 for a, b in itertools.pairwise(path))
 
 
 def available_tools() -> list[type]:

@@ -151,7 +151,7 @@ def ortools_runner(seconds: float) -> Callable[[Problem, int], list[int]]:
         params = pywrapcp.DefaultRoutingSearchParameters()
         params.first_solution_strategy = routing_enums_pb2.FirstSolutionStrategy.PATH_CHEAPEST_ARC
         params.local_search_metaheuristic = routing_enums_pb2.LocalSearchMetaheuristic.GUIDED_LOCAL_SEARCH
-        params.time_limit.FromMilliseconds(int(round(seconds * 1000)))
+        params.time_limit.FromMilliseconds(round(seconds * 1000))
         solution = routing.SolveWithParameters(params)
         if solution is None:
             sys.exit(f"ortools: no solution on {p.name}")
@@ -159,7 +159,7 @@ def ortools_runner(seconds: float) -> Callable[[Problem, int], list[int]]:
         while not routing.IsEnd(index):
             tour.append(manager.IndexToNode(index))
             index = solution.Value(routing.NextVar(index))
-        cost = sum(p.rounded_lists[a][b] for a, b in zip(tour, tour[1:] + tour[:1]))
+        cost = sum(p.rounded_lists[a][b] for a, b in zip(tour, tour[1:] + tour[:1], strict=True))
         if cost != solution.ObjectiveValue():
             sys.exit(f"ortools: objective {solution.ObjectiveValue()} differs from the tour's length {cost}")
         return tour

@@ -50,8 +50,10 @@ def main() -> None:
         for scenario in TABLE2_SCENARIOS:
             cell = run_cell(grid, table2_goals(scenario), robots, args.runs)
             paper = PAPER_MEAN_S[scenario][robots - 1]
-            row.append(f"{cell['mean_ms']:.2f} +- {cell['std_ms']:.2f} ({paper:.1f} s, {paper * 1e3 / cell['mean_ms']:,.0f}x)"
-                       + (f" {cell['failed']} partial" if cell["failed"] else "") + (" INVALID" if cell["invalid"] else ""))
+            speedup = paper * 1e3 / cell["mean_ms"]
+            row.append(f"{cell['mean_ms']:.2f} +- {cell['std_ms']:.2f} ({paper:.1f} s, {speedup:,.0f}x)"
+                       + (f" {cell['failed']} partial" if cell["failed"] else "")
+                       + (" INVALID" if cell["invalid"] else ""))
             records.append({"robots": robots, "scenario": scenario, **cell, "paper_mean_s": paper})
         rows.append(row)
     print(f"{args.runs} runs per cell; ours: mean +- std ms per run (the paper's mean, speed-up)\n")

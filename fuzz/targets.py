@@ -11,6 +11,7 @@ without atheris, by ``tests/test_fuzz_smoke.py``.
 from __future__ import annotations
 
 import atexit
+import contextlib
 import shutil
 import tempfile
 import warnings
@@ -82,10 +83,8 @@ def _run_expected(call: Callable[[], object]) -> None:
     """``call()``; a MultigoalError is fine, anything else (warnings included) propagates."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        try:
+        with contextlib.suppress(MultigoalError):
             call()
-        except MultigoalError:
-            pass
 
 
 def scratch_dir() -> Path:

@@ -44,8 +44,8 @@ def _clip(a, b, cx, cy):
             outside = (lo > 0) | (hi < 0)
             t0 = np.where(outside, 2.0, t0)
             continue
-        e, l = np.minimum(lo / d, hi / d), np.maximum(lo / d, hi / d)
-        t0, t1 = np.maximum(t0, e), np.minimum(t1, l)
+        enter, leave = np.minimum(lo / d, hi / d), np.maximum(lo / d, hi / d)
+        t0, t1 = np.maximum(t0, enter), np.minimum(t1, leave)
     return t0, t1
 
 
@@ -87,7 +87,7 @@ def _along_inner_edge(blocked, a, b) -> bool:
         k = a[0] - 0.5
         if abs(k - round(k)) > EPS:
             return False
-        k = int(round(k))
+        k = round(k)
         lo, hi = min(a[1], b[1]), max(a[1], b[1])
         for y in range(int(np.floor(lo + 0.5)) - 1, int(np.ceil(hi + 0.5)) + 1):
             both = padded[y + 1, k + 1] and padded[y + 1, k + 2] if -1 <= y < h and -1 <= k < w else False
@@ -153,9 +153,9 @@ def _near_pairs(a, b, cx, cy, reach):
     step = max(1, _BLOCK // max(1, cx.size))
     out_p, out_q = [], []
     for s in range(0, len(a), step):
-        l, u = lo[s:s + step], hi[s:s + step]
-        near = ((cx[None, :] >= l[:, :1] - reach) & (cx[None, :] <= u[:, :1] + reach)
-                & (cy[None, :] >= l[:, 1:] - reach) & (cy[None, :] <= u[:, 1:] + reach))
+        low, up = lo[s:s + step], hi[s:s + step]
+        near = ((cx[None, :] >= low[:, :1] - reach) & (cx[None, :] <= up[:, :1] + reach)
+                & (cy[None, :] >= low[:, 1:] - reach) & (cy[None, :] <= up[:, 1:] + reach))
         p, q = np.nonzero(near)
         out_p.append(p + s)
         out_q.append(q)
@@ -173,9 +173,9 @@ def _clip_pairs(a, b, cx, cy):
         lo, hi = c - 0.5 - a[:, axis], c + 0.5 - a[:, axis]
         flat = d == 0.0
         safe = np.where(flat, 1.0, d)
-        e, l = np.minimum(lo / safe, hi / safe), np.maximum(lo / safe, hi / safe)
-        t0 = np.where(flat, np.where((lo > 0) | (hi < 0), 2.0, t0), np.maximum(t0, e))
-        t1 = np.where(flat, t1, np.minimum(t1, l))
+        enter, leave = np.minimum(lo / safe, hi / safe), np.maximum(lo / safe, hi / safe)
+        t0 = np.where(flat, np.where((lo > 0) | (hi < 0), 2.0, t0), np.maximum(t0, enter))
+        t1 = np.where(flat, t1, np.minimum(t1, leave))
     return t0, t1
 
 

@@ -9,6 +9,7 @@ import pytest
 
 import multigoal
 from conftest import DATA, shared_file
+import itertools
 
 
 def _scenarios(path):
@@ -35,7 +36,7 @@ def _assert_optimal(grid, scen):
         assert tuple(path[0]) == start and tuple(path[-1]) == goal
         steps = np.abs(np.diff(path, axis=0))
         assert np.all(steps.max(axis=1) == 1), "8-connected unit moves"
-        for p, q in zip(path[:-1], path[1:]):
+        for p, q in itertools.pairwise(path):
             assert model.segment_free(tuple(p), tuple(q))
         assert math.isclose(float(np.hypot(*np.diff(path, axis=0).T).sum()), result.length, rel_tol=1e-12)
 

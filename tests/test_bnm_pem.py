@@ -9,6 +9,7 @@ from hypothesis import assume, given, strategies as st
 
 import multigoal
 from geometry_oracle import segment_free as oracle_free
+import itertools
 
 
 @st.composite
@@ -46,11 +47,11 @@ def test_bnm_and_pem_properties(case):
     ifp, pem = r.initial_path, r.path
     assert tuple(ifp[0]) == start and tuple(ifp[-1]) == goal
     assert np.all(np.abs(np.diff(ifp, axis=0)).max(axis=1) == 1), "IFP moves to boundary nodes"
-    for p, q in zip(ifp[:-1], ifp[1:]):
+    for p, q in itertools.pairwise(ifp):
         assert oracle_free(grid.blocked, c, p, q)
     assert _is_subsequence(pem, ifp)
     assert tuple(pem[0]) == start and tuple(pem[-1]) == goal
-    for p, q in zip(pem[:-1], pem[1:]):
+    for p, q in itertools.pairwise(pem):
         assert oracle_free(grid.blocked, c, p, q)
     assert r.length <= _length(ifp) + 1e-9
     assert r.length == pytest.approx(_length(pem), abs=1e-9)
@@ -58,8 +59,8 @@ def test_bnm_and_pem_properties(case):
 
 @given(problems(), st.sampled_from(["ga", "nearest"]), st.integers(0, 1000))
 def test_every_paper_plan_passes_the_checker(case, order, seed):
-    grid, c, start, goal = case
-    labels, sizes = grid.components(c)
+    grid, c, _start, _goal = case
+    _labels, sizes = grid.components(c)
     assume(max(sizes) >= 3)
     goals = multigoal.random_goals(grid, min(6, max(sizes)), clearance=c, seed=seed)
     plan = multigoal.plan(grid, goals, order=order, clearance=c, seed=seed)

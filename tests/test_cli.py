@@ -36,7 +36,7 @@ def test_plan_random_goals_writes_valid_plan(capsys, tmp_path):
 def test_plan_goal_file(capsys, tmp_path):
     goals = tmp_path / "g.csv"
     goals.write_text("x,y\n38,24\n30,6\n18,45\n")
-    code, out, err = run(capsys, "plan", ARENA, "--goals", str(goals), "--out", str(tmp_path))
+    code, _, err = run(capsys, "plan", ARENA, "--goals", str(goals), "--out", str(tmp_path))
     assert code == 0, err
     assert json.loads((tmp_path / "plan.json").read_text())["goals"] == [[38, 24], [30, 6], [18, 45]]
 
@@ -73,7 +73,7 @@ def test_path_and_info(capsys):
     (["check", ARENA, "nothing.json"], "plan file not found"),
 ])
 def test_user_errors_exit_2_with_one_line(capsys, argv, text):
-    code, out, err = run(capsys, *argv)
+    code, _, err = run(capsys, *argv)
     assert code == 2
     assert text in err
     assert err.count("\n") == 1 and "Traceback" not in err
@@ -160,7 +160,7 @@ def test_the_bounds_themselves_are_accepted(capsys, tmp_path):
 def test_help_shows_the_bounds(capsys):
     code, out, _ = run(capsys, "plan", "--help")
     text = " ".join(out.split())
-    assert code == 0 and "at most 1000000" in text and "18446744073709551615" in text and "at most 25" in text
+    assert code == 0 and "at most 1000000" in text and "18446744073709551615" in text and "from 0 to 25" in text
 
 
 def test_negative_zero_is_printed_as_zero(capsys):

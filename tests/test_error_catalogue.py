@@ -13,14 +13,15 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any
+from collections.abc import Callable
 
 import pytest
 
 import multigoal
 import multigoal.data
-import multigoal.cli as cli
-import multigoal.exceptions as exceptions
+from multigoal import cli
+from multigoal import exceptions
 from multigoal.cli import main
 
 DOC = Path(__file__).resolve().parent.parent / "docs" / "errors.md"

@@ -38,7 +38,8 @@ def _assert_sound(grid, plan):
 @st.composite
 def fleets(draw):
     w, h = draw(st.integers(6, 16)), draw(st.integers(6, 16))
-    blocked = np.random.default_rng(draw(st.integers(0, 2**32 - 1))).random((h, w)) < draw(st.sampled_from([0, 0.1, 0.2]))
+    density = draw(st.sampled_from([0, 0.1, 0.2]))
+    blocked = np.random.default_rng(draw(st.integers(0, 2**32 - 1))).random((h, w)) < density
     grid = multigoal.OccupancyGrid(blocked)
     _, sizes = grid.components(0.5)
     assume(sizes and max(sizes) >= 12)
@@ -52,7 +53,8 @@ def fleets(draw):
 def test_random_fleets_never_conflict(case, open_tours):
     grid, goals, robots, mode, seed = case
     try:
-        plan = multigoal.plan(grid, goals, robots=robots, mode=mode, seed=seed, open_tours=open_tours and mode == "split")
+        plan = multigoal.plan(grid, goals, robots=robots, mode=mode, seed=seed,
+                              open_tours=open_tours and mode == "split")
     except multigoal.InvalidParameterError as exc:  # not enough room for the default starts
         assume("cannot place" not in str(exc))
         raise
@@ -156,7 +158,7 @@ def test_pem_repair_keeps_separation():
         pem = multigoal.plan(grid, goals, robots=6, mode="split", enhance="pem", seed=seed)
         _assert_sound(grid, pem)
         assert pem.length <= raw.length + 1e-9
-        for a, b in zip(raw.robots, pem.robots):  # the same arrival times
+        for a, b in zip(raw.robots, pem.robots, strict=False):  # the same arrival times
             assert a.trajectory[-1, 0] == pytest.approx(b.trajectory[-1, 0])
         naive_conflicts += _naive_pem_conflicts(grid, raw)
     assert naive_conflicts > 0, "the scenario must contain shortcuts that timing-blind PEM gets wrong"

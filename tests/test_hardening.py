@@ -12,6 +12,7 @@ from multigoal.cli import main
 from multigoal.exceptions import InvalidGoalError, InvalidParameterError
 
 from geometry_oracle import segment_free
+import itertools
 
 #: 7 columns x 5 rows, column 3 blocked from top to bottom: no way from the left to the right.
 WALL = np.zeros((5, 7), dtype=bool)
@@ -154,11 +155,11 @@ def test_a_path_of_one_point_has_length_plus_zero():
     assert result.length == 0.0 and np.copysign(1.0, result.length) == 1.0
 
 
-@pytest.mark.parametrize("kwargs", [dict(order="best"), dict(robots=2, mode="split")])
+@pytest.mark.parametrize("kwargs", [{"order": "best"}, {"robots": 2, "mode": "split"}])
 def test_time_limits_beyond_a_day_are_refused_by_name(kwargs):
     # they used to panic in the core's clock arithmetic; the options table bounds them to a day
     grid = OccupancyGrid.from_array(np.zeros((12, 12), dtype=bool))
-    with pytest.raises(InvalidParameterError, match="best_time_limit_ms: 1e300 .*at most 86400000") as exc:
+    with pytest.raises(InvalidParameterError, match=r"best_time_limit_ms: 1e300 .*at most 86400000") as exc:
         multigoal.plan(grid, [(1, 1), (5, 5), (9, 9), (2, 8)], best_time_limit_ms=1e300, seed=1, **kwargs)
     assert exc.value.name == "best_time_limit_ms" and exc.value.value == 1e300
     plan = multigoal.plan(grid, [(1, 1), (5, 5), (9, 9), (2, 8)], best_time_limit_ms=86_400_000, seed=1, **kwargs)
@@ -217,7 +218,7 @@ def test_paths_bent_at_the_smallest_clearance_check_as_free(planner, enhance):
     assert plan.status == "ok" and multigoal.check(grid, plan).valid
     for s in plan.segments:
         pts = np.asarray(s.path, float)
-        assert all(segment_free(blocked, 1e-6, a, b) for a, b in zip(pts[:-1], pts[1:]))
+        assert all(segment_free(blocked, 1e-6, a, b) for a, b in itertools.pairwise(pts))
 
 
 def _blocked(rows):

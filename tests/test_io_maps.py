@@ -786,6 +786,6 @@ def test_npy_bool_bytes_other_than_0_and_1_are_normalised(tmp_path: Path) -> Non
 def test_npy_garbled_header_is_a_format_error() -> None:
     """Found by fuzzing: numpy's header parser raised tokenize.TokenError."""
     path = Path(__file__).parent / "data" / "fuzz-regressions" / "npy" / "header-tokenize-error.npy"
-    with pytest.raises(MapFormatError, match="not a readable .npy file") as exc:
+    with pytest.raises(MapFormatError, match=r"not a readable \.npy file") as exc:
         load_map(path)
     check_format_error(exc, path)

@@ -92,7 +92,7 @@ def test_limits_table_matches_the_code() -> None:
     values = {f.name: getattr(DEFAULT_LIMITS, f.name) for f in fields(Limits)}
     values["DEFAULT_MAX_CELLS"] = DEFAULT_MAX_CELLS
     documented: set[str] = set()
-    for parser, limit, default, option, error, constant in doc_rows():
+    for parser, limit, default, _option, error, constant in doc_rows():
         assert error.split()[0].strip("`") in {"MapLimitError", "MapSizeError", "MapFormatError", "GoalLimitError",
                                                 "GoalFormatError", "PlanLimitError", "as"}, error
         if constant == "-":
@@ -309,7 +309,7 @@ def test_declared_size_with_the_data_passes(tmp_path: Path) -> None:
 @pytest.mark.parametrize("where", ["movingai", "npy", "image"])
 def test_out_of_memory_is_a_map_size_error(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, where: str) -> None:
     """A grid that the limits allow but the machine cannot hold: MapSizeError, not MemoryError."""
-    import multigoal.io.maps as maps
+    from multigoal.io import maps
 
     def no_memory(*args: object, **kwargs: object) -> None:
         raise MemoryError

@@ -16,7 +16,7 @@ from multigoal.io.tsplib import load_tsp, tsplib_length
 
 
 def _closed(d, tour):
-    return sum(d[a][b] for a, b in zip(tour, tour[1:] + tour[:1]))
+    return sum(d[a][b] for a, b in zip(tour, tour[1:] + tour[:1], strict=False))
 
 
 def _brute(d):

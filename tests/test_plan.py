@@ -16,7 +16,7 @@ from multigoal.plan import plan_schema
 def _tour_length_oracle(grid, goals, order):
     """Closed-tour length from independent A* queries."""
     total = 0.0
-    for a, b in zip(order, order[1:] + order[:1]):
+    for a, b in zip(order, order[1:] + order[:1], strict=False):
         total += multigoal.find_path(grid, goals[a], goals[b]).length
     return total
 
@@ -162,12 +162,14 @@ class TestGoalErrors:
         blocked = np.array(corridor.blocked)
         blocked[2, 4] = True
         grid = multigoal.OccupancyGrid(blocked)
-        e = self._raises(grid, [[0, 0], [8, 4], [1, 1]], "unreachable", r"goal 1 at \(8, 4\) cannot be reached from goal\(s\) 0, 2")
+        e = self._raises(grid, [[0, 0], [8, 4], [1, 1]], "unreachable",
+                         r"goal 1 at \(8, 4\) cannot be reached from goal\(s\) 0, 2")
         assert e.other == [0, 2]
 
     def test_bad_options(self, corridor):
         for kwargs, name in [({"order": "magic"}, "order"), ({"planner": "rrt"}, "planner"), ({"seed": -1}, "seed"),
-                             ({"robots": -1}, "robots"), ({"objective": "fast", "robots": 2}, "objective"), ({"clearance": -1}, "clearance"), ({"mode": "x"}, "mode")]:
+                             ({"robots": -1}, "robots"), ({"objective": "fast", "robots": 2}, "objective"),
+                             ({"clearance": -1}, "clearance"), ({"mode": "x"}, "mode")]:
             with pytest.raises(multigoal.InvalidParameterError) as info:
                 multigoal.plan(corridor, [[0, 0], [8, 4]], **kwargs)
             assert info.value.name == name
@@ -234,10 +236,12 @@ VALID_EDITS = [
     (S0 + ("message",), "note"), (S0 + ("to_goal",), None), (S0 + ("path",), []), (S0 + ("optimal_length",), 0),
     (("robots", 0, "tour"), []), (("goals",), []), (("robots", 0, "trajectory"), [[0, 1, 2], [1.5, 2, 3]]),
     (("robots", 0, "segments"), []), (("unknown_key",), [1, 2]), (("robots", 0, "id"), 7.0),
+    (("stopped",), "time_limit"), (S0 + ("reason",), "no_path"), (S0 + ("reason",), "cancelled"),
 ]
 
 #: Single faults: each breaks exactly one rule of the schema.
 INVALID_EDITS = [
+    (("stopped",), "bored"), (("stopped",), None), (S0 + ("reason",), "unknown"), (S0 + ("reason",), 3),
     (("schema",), "multigoal/plan@2"), (("schema",), 1), (("map",), []), (("map", "width"), 0),
     (("map", "width"), 1.5), (("map", "height"), "5"), (("map", "height"), True), (("map", "resolution"), 0),
     (("map", "resolution"), -1), (("map", "resolution"), "a"), (("map", "origin"), [1, 2]),
@@ -357,3 +361,13 @@ def test_goals_beyond_int64_are_a_format_error(arena):
     data["goals"][0] = [1e300, 0]  # integral and finite, so the schema allows it; no int64 holds it
     with pytest.raises(multigoal.PlanFormatError, match="beyond"):
         multigoal.Plan.from_dict(data)
+
+
+def test_the_schema_lists_the_cores_reasons_and_stops():
+    from multigoal.options import REASONS
+    from multigoal.plan import Stop
+    from multigoal.schema import plan1
+
+    schema = plan_schema()
+    assert tuple(schema["$defs"]["segment"]["properties"]["reason"]["enum"]) == REASONS == plan1._REASONS
+    assert tuple(schema["properties"]["stopped"]["enum"]) == tuple(s.value for s in Stop) == plan1._STOPS

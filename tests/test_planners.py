@@ -12,6 +12,7 @@ import multigoal
 from conftest import DATA, shared_file
 from geometry_oracle import segment_free as oracle_free
 from multigoal.io.goals import load_scen
+import itertools
 
 
 def _grid(rows):
@@ -19,7 +20,7 @@ def _grid(rows):
 
 
 def _assert_free(grid, path, c):
-    for p, q in zip(path[:-1], path[1:]):
+    for p, q in itertools.pairwise(path):
         assert oracle_free(grid.blocked, c, p, q), (p, q)
 
 
@@ -90,7 +91,7 @@ def test_taut_enhancement_of_the_paper_pipeline(arena):
     pem = multigoal.plan(arena, goals, enhance="pem", seed=4)
     assert multigoal.check(arena, taut).valid and multigoal.check(arena, pem).valid
     assert taut.robots[0].tour == pem.robots[0].tour
-    for s_taut, s_pem in zip(taut.segments, pem.segments):
+    for s_taut, s_pem in zip(taut.segments, pem.segments, strict=False):
         assert s_taut.optimal_length <= s_pem.length + 1e-9
         assert s_taut.optimal_length <= s_taut.length + 1e-12
 

@@ -14,7 +14,7 @@ import multigoal
 
 pytest.importorskip("matplotlib")
 
-from multigoal import plot  # noqa: E402
+from multigoal import plot
 
 
 @pytest.fixture(scope="module")

@@ -169,7 +169,7 @@ def test_vectorised_oracle_equals_the_per_segment_oracle():
         a[:6] = np.round(a[:6] * 2) / 2  # half-integer points: corners, edges, centres
         b = a + rng.integers(-3, 4, (12, 2)) * np.where(np.arange(12)[:, None] < 6, 0.5, rng.random((12, 1)))
         got = pieces_free(blocked, c, a, b)
-        assert got.tolist() == [segment_free(blocked, c, p, q) for p, q in zip(a, b)]
+        assert got.tolist() == [segment_free(blocked, c, p, q) for p, q in zip(a, b, strict=False)]
 
 
 def test_oracle_graph_matches_the_project_components():
@@ -183,7 +183,8 @@ def test_oracle_graph_matches_the_project_components():
         labels, _ = multigoal.OccupancyGrid(blocked).components(c)
         graph = Graph8(blocked, c)
         assert np.array_equal(labels.ravel() >= 0, graph.label >= 0)
-        pairs = set(zip(labels.ravel()[graph.label >= 0].tolist(), graph.label[graph.label >= 0].tolist()))
+        free = graph.label >= 0
+        pairs = set(zip(labels.ravel()[free].tolist(), graph.label[free].tolist(), strict=True))
         assert len(pairs) == len({p[0] for p in pairs}) == len({p[1] for p in pairs})
 
 
@@ -281,7 +282,7 @@ def test_maps_round_trip_as_rows():
     for name, (make, _) in GENERATORS.items():
         for _ in range(20):
             blocked = make(rng)
-            assert 1 <= min(blocked.shape) and max(blocked.shape) <= 42, (name, blocked.shape)
+            assert min(blocked.shape) >= 1 and max(blocked.shape) <= 42, (name, blocked.shape)
             assert np.array_equal(from_rows(to_rows(blocked)), blocked)
 
 
@@ -325,7 +326,7 @@ def test_the_runner_counts_and_saves(tmp_path, capsys, monkeypatch):
     code = runner.main(["--instances", "24", "--seed", "3", "--jobs", "2", "--out", str(tmp_path)])
     out = capsys.readouterr().out
     first = out.splitlines()[0].split()
-    counts = dict(zip(first[::2], map(int, first[1::2])))
+    counts = dict(zip(first[::2], map(int, first[1::2]), strict=False))
     assert counts["tried"] == 24 == sum(counts[o] for o in ("ok", "partial", "failed", "refused", "violation"))
     assert code == (1 if counts["violation"] else 0)
     assert len(list(tmp_path.glob("*.json"))) == counts["violation"]

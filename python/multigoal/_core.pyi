@@ -7,7 +7,9 @@ from typing import Any, Final, final
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["CollisionModel", "DEFAULT_MAX_CELLS", "Grid", "REASONS", "check_fleet", "check_options", "echo_plan", "check_plan", "find_path", "options", "order_matrix", "order_tour", "plan_fleet", "plan_tour", "random_goals"]
+__all__ = ["CollisionModel", "DEFAULT_MAX_CELLS", "Grid", "REASONS", "check_fleet", "check_options", "echo_plan",
+           "check_plan", "find_path", "options", "order_matrix", "order_tour", "plan_fleet", "plan_tour",
+           "random_goals"]
 
 DEFAULT_MAX_CELLS: Final[int]
 REASONS: Final[list[str]]

@@ -3,13 +3,22 @@
 Exit codes (docs/errors.md lists every error with an example message):
 
 * 0 success;
-* 1 a plan is partial (some segment failed), no path was found, or a check found problems;
-* 2 bad input: one line ``multigoal: error: ...`` naming the file or option at fault;
+* 1 a plan is partial (some segment failed, or ``--time-limit`` was reached: the plan so far is
+  written), no path was found, or a check found problems;
+* 2 bad input: one line ``multigoal: error: ...`` naming the file or option at fault (an ``--out``
+  that is not a writable folder is refused before any planning); ``multigoal`` without a command
+  prints the help and exits 2 as well;
 * 3 an internal error (a bug): one line ``multigoal: internal error: ...``; set
   ``MULTIGOAL_TRACEBACK=1`` to see the traceback as well;
-* 130 interrupted (Ctrl-C);
+* 130 interrupted (Ctrl-C): one line ``multigoal: interrupted``; no file of the run is left half
+  written, and a plan interrupted before it was written leaves nothing in ``--out``;
 * 141 standard output was closed early (``multigoal ... | head -1``), quietly, as a program
   killed by SIGPIPE reports in a shell.
+
+``multigoal --version`` prints ``multigoal X.Y.Z``. The planning options (their flags, choices,
+defaults, bounds and help) are built from the core's option table, :data:`multigoal.options.OPTIONS`.
+Every file is written to a temporary file in its folder and renamed into place
+(:func:`multigoal.io._files.replacing`).
 """
 
 from __future__ import annotations
@@ -21,11 +30,14 @@ import os
 import re
 import sys
 import traceback
+from collections.abc import Callable, Iterator, Sequence
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Any, Callable, Iterator, Sequence
+from typing import Any, NoReturn
 
+from . import __version__
 from .exceptions import InternalError, InvalidGoalError, InvalidParameterError, InvalidPointError, MultigoalError
+from .options import OPTIONS, Option, option
 
 __all__ = ["main"]
 
@@ -39,18 +51,14 @@ EXIT_BROKEN_PIPE = 141
 #: internal error as well.
 TRACEBACK_ENV = "MULTIGOAL_TRACEBACK"
 
-# Bounds of the numeric options. They keep every value representable in the core (no
-# OverflowError) and refuse absurd ones at once; the planner then checks them against the map
-# (free cells, map size) with its own messages, and it also owns the minimum counts (at least one
-# robot, at least two goals), which is why the counts start at 0 here.
-MAX_SEED = 2**64 - 1  # the core's seeds are unsigned 64-bit
-MAX_COUNT = 10**6  # robots, random goals
-MAX_EXACT_LIMIT = 25  # the core's Held-Karp limit: the table for 25 goals takes gigabytes
+# Bounds of the numeric options that are not in the core's option table (the table's options
+# have their bounds there). They keep every value representable in the core (no OverflowError)
+# and refuse absurd ones at once; the planner then checks values against the map (free cells,
+# map size) with its own messages. It also owns the minimum counts (at least one robot, at least
+# two goals), which is why integer options start at 0 here (see _option_type).
+MAX_COUNT = 10**6  # random goals
 MAX_MAP_CELLS = 10**12
 MAX_COORDINATE = 10**12
-MAX_DISTANCE = 10**6  # clearance and robot radius, in cells
-MAX_WEIGHT = 10**6
-MAX_TIME_MS = 86_400_000  # one day
 
 
 class _Failure(Exception):
@@ -69,7 +77,7 @@ class _Parser(argparse.ArgumentParser):
         # reported as a missing argument. No option of ours looks like these, so none is shadowed.
         self._negative_number_matcher = re.compile(r"^-(\.?\d|inf|nan)", re.IGNORECASE)
 
-    def error(self, message: str) -> None:  # one line, exit 2, as for every input error
+    def error(self, message: str) -> NoReturn:  # one line, exit 2, as for every input error
         self.exit(EXIT_INPUT, f"{self.prog}: error: {_one_line(message)}\n")
 
 
@@ -92,24 +100,27 @@ def _bounded_int(name: str, lo: int, hi: int) -> Callable[[str], int]:
     return parse
 
 
-def _finite_float(name: str, lo: float, hi: float, *, positive: bool = False) -> Callable[[str], float]:
-    """An argparse type: a finite number from ``lo`` to ``hi`` (above ``lo`` if ``positive``);
+def _finite_float(name: str, lo: float, hi: float, *, exclusive: bool = False) -> Callable[[str], float]:
+    """An argparse type: a finite number from ``lo`` to ``hi`` (above ``lo`` if ``exclusive``);
     nan and inf, which float() accepts, are refused."""
-    if positive:
-        wanted = f"a positive number up to {_bound(hi)}"
-    else:
-        wanted = f"a finite number from {_bound(lo)} to {_bound(hi)}"
+    wanted = _float_range(lo, hi, exclusive)
 
     def parse(text: str) -> float:
         try:
             value = float(text)
         except ValueError:
             value = math.nan
-        if not (math.isfinite(value) and (value > lo if positive else value >= lo) and value <= hi):
+        if not (math.isfinite(value) and (value > lo if exclusive else value >= lo) and value <= hi):
             raise argparse.ArgumentTypeError(f"{name} must be {wanted}, got {_shorten(text)!r}")
         return value + 0.0  # -0.0 becomes 0.0, so it is not recorded as "-0.0" in the plan
 
     return parse
+
+
+def _float_range(lo: float, hi: float, exclusive: bool) -> str:
+    if exclusive:
+        return f"a positive number up to {_bound(hi)}" if lo == 0 else f"a number above {_bound(lo)} up to {_bound(hi)}"
+    return f"a finite number from {_bound(lo)} to {_bound(hi)}"
 
 
 def _bound(value: float) -> str:
@@ -268,19 +279,49 @@ def _goals(args: argparse.Namespace, grid: Any) -> tuple[Any, str]:
         return random_goals(grid, args.random_goals, clearance=args.clearance, seed=args.seed), source
 
 
-def _output_dir(text: str) -> Path:
+@contextmanager
+def _output_folder(text: str) -> Iterator[Path]:
     """``--out`` as a folder, checked before any work is done so that a long plan is not lost
-    for want of a place to write it. The folder is created when the plan is written."""
+    for want of a place to write it: created if missing, and refused unless a file can be made
+    in it. If the command fails or is interrupted, the folders created here are removed again
+    when nothing was written into them."""
     out = Path(text)
     existing = out
-    while not existing.exists() and existing != existing.parent:
+    while not existing.is_dir() and not existing.exists() and existing != existing.parent:
         existing = existing.parent
     if not existing.is_dir():
         what = "exists and is not a folder" if existing == out else f"{existing} is not a folder"
         raise _Failure(f"--out {text}: {what}")
-    if not os.access(existing, os.W_OK | os.X_OK):
-        raise _Failure(f"--out {text}: {existing} is not writable")
-    return out
+    created = []  # the missing folders, deepest first
+    folder = out
+    while folder != existing:
+        created.append(folder)
+        folder = folder.parent
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise _Failure(f"--out {text}: cannot create the folder: {exc.strerror or exc}") from None
+    try:
+        _check_writable(out, text)
+        yield out
+    except BaseException:
+        for folder in created:
+            try:
+                folder.rmdir()  # only if empty
+            except OSError:
+                break
+        raise
+
+
+def _check_writable(folder: Path, text: str) -> None:
+    """Refuse ``--out`` unless a file can be created in it (permission bits do not tell: a
+    read-only file system, or root, who ignores them)."""
+    probe = folder / f".multigoal-write-test-{os.getpid()}"
+    try:
+        os.close(os.open(probe, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600))
+        probe.unlink()
+    except OSError as exc:
+        raise _Failure(f"--out {text}: {folder} is not writable ({exc.strerror or exc})") from None
 
 
 def _os_message(exc: OSError) -> str:
@@ -313,20 +354,15 @@ def _summary(plan: Any) -> str:
 def cmd_plan(args: argparse.Namespace) -> int:
     from .api import plan as make_plan
 
-    out = _output_dir(args.out)
-    grid = _load(args)
-    goals, source = _goals(args, grid)
-    starts = None if args.starts is None else _read_points(args.starts, "starts file")
-    with _planning(goals=source, random_goals=source, starts=args.starts, robots=f"--robots {args.robots}",
-                   open_tours="--open"):
-        result = make_plan(grid, goals, order=args.order, planner=args.planner, enhance=args.enhance,
-                           clearance=args.clearance, seed=args.seed, potential=args.potential,
-                           potential_weight=args.potential_weight, fallback=args.fallback, distance=args.distance,
-                           exact_limit=args.exact_limit, best_time_limit_ms=args.best_time_ms,
-                           exact_time_limit_ms=args.exact_time_ms, robots=args.robots, mode=args.mode,
-                           starts=starts, objective=args.objective, open_tours=args.open,
-                           robot_radius=args.robot_radius)
-    written = result.to_json(out / "plan.json")
+    with _output_folder(args.out) as out:
+        grid = _load(args)
+        goals, source = _goals(args, grid)
+        starts = None if args.starts is None else _read_points(args.starts, "starts file")
+        with _planning(goals=source, random_goals=source, starts=args.starts, robots=f"--robots {args.robots}",
+                       open_tours="--open"):
+            # every option of the core's table that has a flag, by its API keyword
+            result = make_plan(grid, goals, starts=starts, **_option_values(args, args.options))
+        written = result.to_json(out / "plan.json")
     print(f"{_summary(result)}\nwrote {written}")
     return EXIT_OK if result.status == "ok" else EXIT_PARTIAL
 
@@ -334,9 +370,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
 def cmd_path(args: argparse.Namespace) -> int:
     from .api import find_path
 
-    result = find_path(_load(args), args.start, args.goal, planner=args.planner, enhance=args.enhance,
-                       clearance=args.clearance, potential=args.potential, potential_weight=args.potential_weight,
-                       fallback=args.fallback, exact_time_limit_ms=args.exact_time_ms)
+    result = find_path(_load(args), args.start, args.goal, **_option_values(args, args.options))
     found = result.status != "failed"
     if args.json:
         initial = None if result.initial_path is None else result.initial_path.tolist()
@@ -396,8 +430,7 @@ def cmd_tsp(args: argparse.Namespace) -> int:
 
     with _reading(args.file):
         inst = load_tsp(args.file)
-    options = {"order": args.order, "seed": args.seed, "best_time_limit_ms": args.best_time_ms,
-               "exact_limit": args.exact_limit}
+    options = _option_values(args, args.options)
     t = time.perf_counter()
     # The tour depends on nothing but the file and the options, so an absurd number met while
     # solving (coordinates near the float range) is the file's.
@@ -425,8 +458,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
     grid = _load(args)
     goals, source = _goals(args, grid)
     with _planning(goals=source, random_goals=source):
-        rows = compare(grid, goals, combinations=args.combination or DEFAULT_COMBINATIONS, seed=args.seed,
-                       clearance=args.clearance)
+        rows = compare(grid, goals, combinations=args.combination or DEFAULT_COMBINATIONS,
+                       **_option_values(args, args.options))
     if args.json:
         _print_json([r.to_dict() for r in rows])
     else:
@@ -443,8 +476,8 @@ def cmd_compare(args: argparse.Namespace) -> int:
 def cmd_demo(args: argparse.Namespace) -> int:
     from .demo import format_table, run_demo
 
-    out = _output_dir(args.out)
-    rows = run_demo(out, seed=args.seed, pictures=not args.no_pictures, animate=args.animate)
+    with _output_folder(args.out) as out:
+        rows = run_demo(out, seed=args.seed, pictures=not args.no_pictures, animate=args.animate)
     print("\n".join(format_table(rows)))
     print(f"wrote {len(rows)} plans{'' if args.no_pictures else ' and pictures'} under {out}/")
     return EXIT_OK if all(r.valid for r in rows) else EXIT_PARTIAL
@@ -464,78 +497,86 @@ def _add_map(p: argparse.ArgumentParser) -> None:
     p.add_argument("--unknown-free", action="store_true", help="ROS maps: treat unknown cells as free")
 
 
-def _add_seed(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--seed", type=_bounded_int("seed", 0, MAX_SEED), default=0,
-                   help=f"seed of every random choice, 0 to {MAX_SEED} (default 0)")
-
-
-def _add_clearance(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--clearance", type=_finite_float("clearance", 0, MAX_DISTANCE), default=0.5,
-                   help=f"cells kept from obstacles, 0 to {MAX_DISTANCE} (default 0.5)")
-
-
 def _add_goal_source(p: argparse.ArgumentParser) -> None:
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--goals", type=_path_arg, help="goal file: CSV (x,y per line), JSON, or MovingAI .scen")
     src.add_argument("--random-goals", type=_bounded_int("random_goals", 0, MAX_COUNT), metavar="N",
-                     help=f"N random free, mutually reachable goals (at least 2, at most {MAX_COUNT})")
-    _add_seed(p)
+                     help=f"N random free, mutually reachable goals (at least 2, at most {MAX_COUNT}), drawn "
+                          "with --seed at --clearance")
 
 
-def _time_limit(name: str) -> Callable[[str], float]:
-    return _finite_float(name, 0, MAX_TIME_MS, positive=True)
+def _option_type(o: Option) -> Callable[[str], Any]:
+    """The argparse type of a numeric option of the core's table, with the table's bounds. An
+    integer option starts at 0 whatever its minimum, so that a count below it (0 robots) gets the
+    planner's message, which says why."""
+    lo = 0.0 if o.minimum is None else o.minimum
+    hi = math.inf if o.maximum is None else o.maximum
+    if o.kind == "int":
+        return _bounded_int(o.name, min(int(lo), 0), int(hi))
+    return _finite_float(o.name, lo, hi, exclusive=o.min_exclusive)
 
 
-def _add_planner(p: argparse.ArgumentParser, *, planner: str, enhance: str, fallback: str) -> None:
-    from .api import ENHANCERS, FALLBACKS, PLANNERS, POTENTIALS
-
-    p.add_argument("--planner", choices=PLANNERS, default=planner, help=f"segment planner (default {planner})")
-    p.add_argument("--enhance", choices=ENHANCERS, default=enhance, help=f"path enhancement (default {enhance})")
-    p.add_argument("--potential", choices=POTENTIALS, default="paper", help="BNM potential (default paper)")
-    p.add_argument("--potential-weight", type=_finite_float("potential_weight", 0, MAX_WEIGHT), default=0.5,
-                   help=f"w of the paper potential, 0 to {MAX_WEIGHT} (default 0.5)")
-    p.add_argument("--fallback", choices=FALLBACKS, default=fallback,
-                   help=f"planner for segments the BNM cannot plan (default {fallback})")
-    _add_clearance(p)
-    p.add_argument("--exact-time-ms", type=_time_limit("exact_time_limit_ms"), default=5000.0,
-                   help=f"time limit of one exact or taut query in ms, at most {MAX_TIME_MS} (default 5000)")
+def _option_help(o: Option, default: Any) -> str:
+    """The help of an option: the table's doc line, the bounds of a number, the default."""
+    notes = []
+    if o.kind == "int" and o.maximum is not None:
+        notes.append(f"from {int(o.minimum or 0)} to {int(o.maximum)}")
+    elif o.kind == "float" and o.maximum is not None:
+        notes.append(_float_range(o.minimum or 0.0, o.maximum, o.min_exclusive))
+    if default is not None and o.kind != "bool":
+        notes.append(f"default {_bound(default) if o.kind == 'float' else default}")
+    text = o.doc + (f" ({'; '.join(notes)})" if notes else "")
+    return text.replace("%", "%%")  # argparse formats help with %
 
 
-def _add_tour_limits(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--exact-limit", type=_bounded_int("exact_limit", 0, MAX_EXACT_LIMIT), default=15,
-                   help=f"most goals --order exact accepts, at most {MAX_EXACT_LIMIT} (default 15)")
-    p.add_argument("--best-time-ms", type=_time_limit("best_time_limit_ms"), default=1000.0,
-                   help=f"time budget of --order best in ms, at most {MAX_TIME_MS} (default 1000)")
+def _add_options(p: argparse.ArgumentParser, names: Sequence[str] | None = None, **defaults: Any) -> list[Option]:
+    """Add the options of the core's table called ``names`` (None: every option that has a flag,
+    in the table's order) with their choices, bounds, defaults and help; ``defaults`` overrides
+    the table's default of a command (``path`` plans with A* by default). The value of an
+    option lands in ``args.<name>``. Returns the options added."""
+    chosen = [o for o in OPTIONS if o.flag] if names is None else [option(n) for n in names]
+    for o in chosen:
+        default = defaults.get(o.name, o.default)
+        helptext = _option_help(o, default)
+        if o.kind == "bool":
+            p.add_argument(o.flag, dest=o.name, action="store_true", help=helptext)
+        elif o.kind == "choice":
+            p.add_argument(o.flag, dest=o.name, choices=o.names, default=default, help=helptext)
+        else:
+            p.add_argument(o.flag, dest=o.name, type=_option_type(o), default=default,
+                           metavar=_METAVARS.get(o.name, o.flag.lstrip("-").upper().replace("-", "_")), help=helptext)
+    return chosen
 
 
-def _add_order(p: argparse.ArgumentParser) -> None:
-    from .api import DISTANCES, ORDERS
+def _option_values(args: argparse.Namespace, chosen: Sequence[Option]) -> dict[str, Any]:
+    """``{API keyword: value}`` of the options added by :func:`_add_options`; an unset option
+    (None) is left out, so the API's default applies."""
+    return {o.keyword: getattr(args, o.name) for o in chosen if getattr(args, o.name) is not None}
 
-    p.add_argument("--order", choices=ORDERS, default="ga", help="goal ordering (default ga)")
-    p.add_argument("--distance", choices=DISTANCES, default="euclidean",
-                   help="what the ordering minimises (default euclidean, as in the paper)")
-    _add_tour_limits(p)
+
+#: Metavariables that say more than the flag in capitals.
+_METAVARS = {"time_limit": "SECONDS"}
+#: The options of ``path``: the segment options of the table, which is what find_path takes.
+_PATH_OPTIONS = ("planner", "enhance", "potential", "potential_weight", "fallback", "exact_time_limit_ms",
+                 "clearance")
+#: The options of ``tsp``.
+_TSP_OPTIONS = ("seed", "time_limit", "order", "exact_limit", "best_time_limit_ms")
+#: The options of ``compare`` (each combination sets the others).
+_COMPARE_OPTIONS = ("seed", "clearance", "time_limit")
+
+
+def _add_out(p: argparse.ArgumentParser, default: str) -> None:
+    p.add_argument("--out", type=_path_arg, default=default,
+                   help=f"output folder, created if missing (default {'current' if default == '.' else default})")
 
 
 def _add_plan(sub: Any) -> None:
     p = sub.add_parser("plan", help="plan a closed tour through goals; writes DIR/plan.json")
     _add_map(p)
     _add_goal_source(p)
-    _add_order(p)
-    _add_planner(p, planner="bnm", enhance="pem", fallback="astar")
-    p.add_argument("--robots", type=_bounded_int("robots", 0, MAX_COUNT), default=1,
-                   help=f"number of robots, a fleet when more than 1 (at most {MAX_COUNT}, and no more than the "
-                        "free cells can hold)")
-    p.add_argument("--mode", choices=("visit-all", "split"), default="visit-all",
-                   help="fleets: every robot visits every goal (the paper), or the goals are shared out")
     p.add_argument("--starts", type=_path_arg, help="fleets: file of start cells (same formats as --goals)")
-    p.add_argument("--objective", choices=("makespan", "sum"), default="makespan", help="split mode objective")
-    p.add_argument("--open", action="store_true", help="split mode: routes end at their last goal")
-    p.add_argument("--robot-radius", type=_finite_float("robot_radius", 0, MAX_DISTANCE, positive=True),
-                   help=f"robot radius in cells, above 0 and at most {MAX_DISTANCE} (default: the clearance, "
-                        "0.5 at clearance 0)")
-    p.add_argument("--out", type=_path_arg, default=".", help="output folder (default: current)")
-    p.set_defaults(func=cmd_plan)
+    p.set_defaults(func=cmd_plan, options=_add_options(p))
+    _add_out(p, ".")
 
 
 def _add_path(sub: Any) -> None:
@@ -543,9 +584,9 @@ def _add_path(sub: Any) -> None:
     _add_map(p)
     p.add_argument("--from", dest="start", type=_xy, required=True, metavar="X,Y")
     p.add_argument("--to", dest="goal", type=_xy, required=True, metavar="X,Y")
-    _add_planner(p, planner="astar", enhance="none", fallback="none")
+    options = _add_options(p, _PATH_OPTIONS, planner="astar", enhance="none", fallback="none")
     p.add_argument("--json", action="store_true")
-    p.set_defaults(func=cmd_path)
+    p.set_defaults(func=cmd_path, options=options)
 
 
 def _add_check(sub: Any) -> None:
@@ -561,7 +602,7 @@ def _add_check(sub: Any) -> None:
 def _add_info(sub: Any) -> None:
     p = sub.add_parser("info", help="size, blocked cells, connected components, resolution")
     _add_map(p)
-    _add_clearance(p)
+    _add_options(p, ("clearance",))
     p.add_argument("--json", action="store_true")
     p.set_defaults(func=cmd_info)
 
@@ -569,30 +610,28 @@ def _add_info(sub: Any) -> None:
 def _add_tsp(sub: Any) -> None:
     p = sub.add_parser("tsp", help="solve a TSPLIB EUC_2D instance; prints length, time and the tour as JSON")
     p.add_argument("file", type=_path_arg, help="TSPLIB .tsp file (EUC_2D)")
-    p.add_argument("--order", choices=("best", "ga", "nearest", "exact", "given"), default="best")
     p.add_argument("--tsplib-rounding", action="store_true",
                    help="optimise and report the TSPLIB length (each edge rounded to the nearest integer)")
-    _add_seed(p)
-    _add_tour_limits(p)
+    options = _add_options(p, _TSP_OPTIONS, order="best")
     p.add_argument("--json", action="store_true", help="print only the JSON document")
-    p.set_defaults(func=cmd_tsp)
+    p.set_defaults(func=cmd_tsp, options=options)
 
 
 def _add_compare(sub: Any) -> None:
     p = sub.add_parser("compare", help="one problem, several pipelines: tour length, gap to the best, time")
     _add_map(p)
     _add_goal_source(p)
-    _add_clearance(p)
+    options = _add_options(p, _COMPARE_OPTIONS)
     p.add_argument("--combination", action="append", metavar="NAME|ORDER+DISTANCE+PLANNER+ENHANCE",
                    help="repeatable; presets: paper, astar, theta, taut, exact (default: all five)")
     p.add_argument("--json", action="store_true")
-    p.set_defaults(func=cmd_compare)
+    p.set_defaults(func=cmd_compare, options=options)
 
 
 def _add_demo(sub: Any) -> None:
     p = sub.add_parser("demo", help="the paper's scenarios on the bundled workspaces: plans, pictures, a table")
-    p.add_argument("--out", type=_path_arg, default="out/demo", help="output folder (default out/demo)")
-    _add_seed(p)
+    _add_out(p, "out/demo")
+    _add_options(p, ("seed",))
     p.add_argument("--no-pictures", action="store_true", help="skip the pictures (no matplotlib needed)")
     p.add_argument("--animate", action="store_true", help="also write fleet.gif animations of the fleet scenarios")
     p.set_defaults(func=cmd_demo)
@@ -600,9 +639,11 @@ def _add_demo(sub: Any) -> None:
 
 def _build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="multigoal", description="Shortest collision-free multi-goal tours on occupancy grids.",
-                     epilog="exit codes: 0 ok, 1 partial plan / no path / check found problems, 2 bad input, "
+                     epilog="exit codes: 0 ok, 1 partial plan (also when --time-limit is reached) / no path / "
+                            "check found problems, 2 bad input, "
                             f"3 internal error ({TRACEBACK_ENV}=1 shows its traceback), 130 interrupted, "
                             "141 output closed early (broken pipe); see docs/errors.md")
+    parser.add_argument("--version", action="version", version=f"multigoal {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for add in (_add_plan, _add_path, _add_check, _add_info, _add_tsp, _add_compare, _add_demo):
         add(sub)
@@ -665,8 +706,12 @@ def _run(args: argparse.Namespace) -> int:
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``multigoal`` command; returns the exit code."""
     try:
+        parser = _build_parser()
+        if not (sys.argv[1:] if argv is None else argv):  # no command: the help, as a usage error
+            parser.print_help(sys.stderr)
+            return EXIT_INPUT
         try:
-            args = _build_parser().parse_args(argv)
+            args = parser.parse_args(argv)
         except SystemExit as exc:  # argparse: --help (0) or a usage error (2), already printed
             return exc.code if isinstance(exc.code, int) else EXIT_OK if exc.code is None else EXIT_INPUT
         return _run(args)

@@ -10,12 +10,14 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass
-from typing import Any, Iterable
+from collections.abc import Iterable
+from typing import Any, cast
 
 from .api import DISTANCES, ENHANCERS, ORDERS, PLANNERS, plan
 from .check import check
 from .exceptions import InvalidParameterError
 from .grid import OccupancyGrid
+from .options import Distance, Enhance, Order, Planner
 
 __all__ = ["DEFAULT_COMBINATIONS", "PRESETS", "CompareRow", "compare", "parse_combination"]
 
@@ -63,23 +65,37 @@ def parse_combination(text: str) -> tuple[str, tuple[str, str, str, str]]:
         raise InvalidParameterError(f"combination {text!r} is neither a preset ({', '.join(PRESETS)}) nor "
                                     "ORDER+DISTANCE+PLANNER+ENHANCE", name="combination", value=text)
     for part, allowed, what in zip(parts, (ORDERS, DISTANCES, PLANNERS, ENHANCERS),
-                                   ("order", "distance", "planner", "enhance")):
+                                   ("order", "distance", "planner", "enhance"), strict=True):
         if part not in allowed:
             raise InvalidParameterError(f"combination {text!r}: unknown {what} {part!r} (choose from "
                                         f"{', '.join(allowed)})", name="combination", value=text)
     return text, (parts[0], parts[1], parts[2], parts[3])
 
 
+#: The time limit a combination gets once the run's ``time_limit`` is used up: it returns at once
+#: with what it has (a partial plan), so that every combination still has a row.
+_EXHAUSTED_S = 1e-3
+
+
 def compare(grid: OccupancyGrid, goals: Any, *, combinations: Iterable[str] = DEFAULT_COMBINATIONS, seed: int = 0,
-            clearance: float = 0.5, **options: Any) -> list[CompareRow]:
+            clearance: float = 0.5, time_limit: float | None = None, **options: Any) -> list[CompareRow]:
     """Plan the same goals with every combination; every plan is checked by the independent
-    checker. Extra keyword options go to :func:`multigoal.plan`."""
+    checker. Extra keyword options go to :func:`multigoal.plan`.
+
+    :param time_limit: seconds the whole comparison may take (``None``: no limit). Each
+        combination gets what is left of it; one that reaches it returns a partial plan.
+    """
     parsed = [parse_combination(c) for c in combinations]
+    deadline = None if time_limit is None else time.monotonic() + time_limit
     results = []
     for name, (order, distance, planner, enhance) in parsed:
+        if deadline is not None:
+            options["time_limit"] = max(deadline - time.monotonic(), _EXHAUSTED_S)
         t = time.perf_counter()
-        p = plan(grid, goals, order=order, distance=distance, planner=planner, enhance=enhance, seed=seed,
-                 clearance=clearance, **options)
+        # parse_combination checked every part against the choices
+        p = plan(grid, goals, order=cast(Order, order), distance=cast(Distance, distance),
+                 planner=cast(Planner, planner), enhance=cast(Enhance, enhance), seed=seed, clearance=clearance,
+                 **options)
         elapsed = (time.perf_counter() - t) * 1e3
         results.append((name, order, distance, planner, enhance, p, elapsed, check(grid, p).valid))
     best = min((r[5].optimal_length for r in results if r[5].status == "ok"), default=float("nan"))

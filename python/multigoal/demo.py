@@ -68,7 +68,8 @@ def run_demo(out: Path, *, seed: int = 0, pictures: bool = True, animate: bool =
         result = plan(grid, targets, seed=seed, robots=robots, mode="visit-all")
         report = check(grid, result)
         folder = out / name
-        plan_file = result.to_json(folder / "plan.json")
+        plan_file = folder / "plan.json"
+        result.to_json(plan_file)  # in one step: an interrupted demo leaves no partial file
         picture = None
         if pictures:
             from .plot import plot_plan, save_figure

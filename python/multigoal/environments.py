@@ -51,7 +51,7 @@ class BlockMapSpec:
     keep_free: tuple[tuple[int, int], ...] = ()
 
 
-_TABLE2_CELLS = tuple(tuple(int(v) for v in g) for g in table2_goals("first"))
+_TABLE2_CELLS = tuple((int(x), int(y)) for x, y in table2_goals("first"))
 
 #: The four workspaces of the paper, by the name of their bundled map file.
 PAPER_ENVIRONMENTS: dict[str, BlockMapSpec] = {

@@ -15,6 +15,7 @@ import numpy as np
 
 from . import _core
 from .exceptions import InvalidParameterError, MapFormatError
+from .io import maps as _maps
 
 __all__ = ["DEFAULT_MAX_CELLS", "OccupancyGrid"]
 
@@ -57,7 +58,13 @@ class OccupancyGrid:
         self._blocked.setflags(write=False)
         self._core = _core.Grid(self._blocked, max_cells)
         self.resolution = float(resolution) if resolution is not None else None
-        self.origin = tuple(float(v) for v in origin) if origin is not None else None
+        self.origin: tuple[float, float, float] | None = None
+        if origin is not None:
+            values = np.asarray(origin, dtype=np.float64).reshape(-1)
+            if values.size != 3 or not np.all(np.isfinite(values)):
+                raise InvalidParameterError(f"origin must be three finite numbers (x, y, yaw), got {origin!r}",
+                                            name="origin", value=origin)
+            self.origin = (float(values[0]), float(values[1]), float(values[2]))
         self.source = source
         self._models: dict[float, _core.CollisionModel] = {}
 
@@ -70,9 +77,7 @@ class OccupancyGrid:
         :raises MapFileNotFoundError: if the file does not exist.
         :raises MapFormatError: if it is malformed (the message names file and line or field).
         """
-        from .io.maps import load_map
-
-        return load_map(path, **options)
+        return _maps.load_map(path, **options)
 
     @classmethod
     def from_array(cls, array: Any, resolution: float | None = None, **options: Any) -> OccupancyGrid:
@@ -124,7 +129,7 @@ class OccupancyGrid:
     def segment_free(self, a: tuple[float, float], b: tuple[float, float], clearance: float = 0.5) -> bool:
         """Whether the straight segment ``a``-``b`` keeps ``clearance`` from every obstacle
         square and the map border (exact geometry)."""
-        return bool(self.model(clearance).segment_free(tuple(map(float, a)), tuple(map(float, b))))
+        return bool(self.model(clearance).segment_free((float(a[0]), float(a[1])), (float(b[0]), float(b[1]))))
 
     def info(self, clearance: float = 0.5) -> dict[str, Any]:
         """Size, blocked cells, free cells at the clearance, components, resolution, origin."""
@@ -146,3 +151,7 @@ class OccupancyGrid:
     def __repr__(self) -> str:
         src = f", source={self.source!r}" if self.source else ""
         return f"OccupancyGrid({self.width}x{self.height}, blocked={self.blocked_count}{src})"
+
+
+# The loaders of multigoal.io.maps build grids of this class (see register_grid_type there).
+_maps.register_grid_type(OccupancyGrid)

@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 
 from .exceptions import MapFileNotFoundError, PlanFormatError, PlanLimitError
-from .io._files import check_positive_limit, read_limited
+from .io._files import check_positive_limit, read_limited, replacing
 from .io._json import load_json
 from .io.limits import DEFAULT_LIMITS
 from .schema.plan1 import PLAN_SCHEMA, first_problem
@@ -258,10 +258,12 @@ class Plan:
                 "stopped": None if self.stopped is None else str(self.stopped)}
 
     def to_json(self, path: str | PathLike[str]) -> Path:
-        """Write the plan file; creates missing folders. Returns the path written."""
+        """Write the plan file; creates missing folders. The file is written to a temporary file
+        beside it and renamed into place, so an interrupted write never leaves half a plan.
+        Returns the path written."""
         target = Path(path)
-        target.parent.mkdir(parents=True, exist_ok=True)
-        target.write_text(json.dumps(self.to_dict(), indent=1) + "\n", encoding="utf-8")
+        with replacing(target) as temp:
+            temp.write_text(json.dumps(self.to_dict(), indent=1) + "\n", encoding="utf-8")
         return target
 
     @classmethod

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from .exceptions import InvalidParameterError
+from .io._files import replacing
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -31,7 +32,8 @@ if TYPE_CHECKING:
     from .grid import OccupancyGrid
     from .plan import Plan, RobotPlan
 
-__all__ = ["animate_fleet", "draw_grid", "plot_plan", "plot_potential", "positions_at", "potential_field", "save_figure"]
+__all__ = ["animate_fleet", "draw_grid", "plot_plan", "plot_potential", "positions_at", "potential_field",
+           "save_figure"]
 
 #: Potentials of :func:`potential_field` (the same names as :data:`multigoal.POTENTIALS`).
 _POTENTIALS = ("paper", "euclidean", "literal")
@@ -54,6 +56,13 @@ def _matplotlib() -> Any:
     return matplotlib
 
 
+def _figure(ax: Axes) -> Figure:
+    """The figure that holds ``ax`` (the top-level one if ``ax`` is in a subfigure)."""
+    fig = ax.get_figure(root=True)
+    assert fig is not None  # every Axes drawn here belongs to a figure
+    return fig
+
+
 def _new_axes(width: int, height: int, ax: Axes | None) -> Axes:
     """``ax``, or the single Axes of a new headless figure sized to the map's aspect."""
     if ax is not None:
@@ -61,7 +70,8 @@ def _new_axes(width: int, height: int, ax: Axes | None) -> Axes:
     mpl = _matplotlib()
     aspect = height / max(width, 1)
     size = (7.0, float(np.clip(7.0 * aspect, 2.5, 10.0)))
-    return mpl.figure.Figure(figsize=size, layout="constrained").add_subplot()
+    axes: Axes = mpl.figure.Figure(figsize=size, layout="constrained").add_subplot()
+    return axes
 
 
 # --------------------------------------------------------------------------------------- map
@@ -84,7 +94,7 @@ def draw_grid(ax: Axes, grid: OccupancyGrid) -> Figure:
     ax.set_aspect("equal")
     ax.set_xlabel("x (column)")
     ax.set_ylabel("y (row)")
-    return ax.figure
+    return _figure(ax)
 
 
 # -------------------------------------------------------------------------------------- plan
@@ -207,8 +217,8 @@ def plot_plan(grid: OccupancyGrid, plan: Plan, *, robot: int | None = None, show
     goals in tour order, closed (``show_tour``); the BNM initial feasible paths as a thin line
     with small circles at the waypoints (``show_initial``; only segments that have one); the
     final paths as a thick line (``show_path``); failed segments as a dotted grey straight
-    line between their endpoints with an ``x`` at the middle; a fleet robot's start as a square. Paths of consecutive segments
-    are joined into one line per robot (a gap where they do not meet).
+    line between their endpoints with an ``x`` at the middle; a fleet robot's start as a square.
+    Paths of consecutive segments are joined into one line per robot (a gap where they do not meet).
 
     One robot: red tour, blue paths. Several robots (``robot=None`` draws all, an id draws
     that one): each robot in its tab10 colour ``C{id}``, same styles. The legend lists only
@@ -223,7 +233,7 @@ def plot_plan(grid: OccupancyGrid, plan: Plan, *, robot: int | None = None, show
     robots = _selected(plan, robot)
     ax = _new_axes(grid.width, grid.height, ax)
     draw_grid(ax, grid)
-    colours, seen = _colours(robots), set()
+    colours, seen = _colours(robots), set[str]()
     for r in robots:
         tour_colour, path_colour = colours[r.id]
         if show_tour and r.tour:
@@ -237,7 +247,7 @@ def plot_plan(grid: OccupancyGrid, plan: Plan, *, robot: int | None = None, show
                     markeredgecolor="black", zorder=5, label=_label("start", seen), gid="start")
     _legend(ax, robots)
     ax.set_title(_default_title(plan) if title is None else title)
-    return ax.figure
+    return _figure(ax)
 
 
 # --------------------------------------------------------------------------------- potential
@@ -281,7 +291,8 @@ def potential_field(width: int, height: int, g1: Any, g2: Any, potential: str = 
     if potential == "paper":
         return d_p + weight * d_l
     s = np.sqrt(np.maximum(0.0, d_p**2 - d_l**2))
-    return np.sqrt((s / norm) ** 2 + d_l**2)
+    field: np.ndarray = np.sqrt((s / norm) ** 2 + d_l**2)
+    return field
 
 
 def _levels(field: np.ndarray, levels: int | Sequence[float]) -> np.ndarray:
@@ -323,7 +334,7 @@ def plot_potential(grid: OccupancyGrid, g1: Any, g2: Any, *, potential: str = "p
         title = f"potential {potential!r}" + (f" (w = {weight:g})" if potential == "paper" else "")
         title += f": ({x1:g}, {y1:g}) -> ({x2:g}, {y2:g})"
     ax.set_title(title)
-    return ax.figure
+    return _figure(ax)
 
 
 # ---------------------------------------------------------------------------------------- io
@@ -331,10 +342,11 @@ def plot_potential(grid: OccupancyGrid, g1: Any, g2: Any, *, potential: str = "p
 
 def save_figure(fig: Figure, path: str | PathLike[str], dpi: int = 120) -> Path:
     """Write ``fig`` to ``path`` (the format follows the suffix, e.g. ``.png``, ``.svg``,
-    ``.pdf``), creating missing parent folders. Returns the path written."""
+    ``.pdf``), creating missing parent folders. The file is written in one step (a temporary file
+    renamed into place), so an interrupted call leaves no partial picture. Returns the path written."""
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(target, dpi=dpi)
+    with replacing(target) as temp:
+        fig.savefig(temp, dpi=dpi)
     return target
 
 
@@ -344,7 +356,7 @@ def save_figure(fig: Figure, path: str | PathLike[str], dpi: int = 120) -> Path:
 def positions_at(plan: Plan, t: float) -> np.ndarray:
     """``(robots, 2)`` positions of every robot at time ``t`` along its trajectory (parked
     before its first and after its last point; a robot without a trajectory stays at its start)."""
-    out = []
+    out: list[Any] = []
     for r in plan.robots:
         traj = r.trajectory
         if traj is None or len(traj) == 0:
@@ -372,15 +384,17 @@ def animate_fleet(grid: OccupancyGrid, plan: Plan, path: str | PathLike[str], *,
     ax = fig.axes[0]
     radius = float(plan.settings.get("robot_radius", 0.5)) or 0.5
     colours = mpl.colormaps["tab10"]
-    disks = [ax.add_patch(matplotlib.patches.Circle((0, 0), radius, color=colours(k % 10), zorder=5, animated=True))
+    disks = [matplotlib.patches.Circle((0, 0), radius, color=colours(k % 10), zorder=5, animated=True)
              for k in range(len(plan.robots))]
+    for disk in disks:
+        ax.add_patch(disk)
     clock = ax.text(0.01, 0.99, "", transform=ax.transAxes, va="top", fontsize=9, animated=True)
     canvas.draw()
     background = canvas.copy_from_bbox(fig.bbox)
     frames = []
     for t in np.linspace(0.0, plan.makespan, max(2, min(max_frames, int(np.ceil(plan.makespan * 2)) + 1))):
         canvas.restore_region(background)
-        for disk, p in zip(disks, positions_at(plan, float(t))):
+        for disk, p in zip(disks, positions_at(plan, float(t)), strict=True):
             disk.center = (float(p[0]), float(p[1]))
             ax.draw_artist(disk)
         clock.set_text(f"t = {t:.1f}")
@@ -388,6 +402,6 @@ def animate_fleet(grid: OccupancyGrid, plan: Plan, path: str | PathLike[str], *,
         canvas.blit(fig.bbox)
         frames.append(Image.frombuffer("RGBA", canvas.get_width_height(), bytes(canvas.buffer_rgba())).convert("RGB"))
     target = Path(path)
-    target.parent.mkdir(parents=True, exist_ok=True)
-    frames[0].save(target, save_all=True, append_images=frames[1:], duration=int(1000 / fps), loop=0)
+    with replacing(target) as temp:
+        frames[0].save(temp, save_all=True, append_images=frames[1:], duration=int(1000 / fps), loop=0)
     return target

@@ -15,6 +15,7 @@ Outcomes:
 from __future__ import annotations
 
 import json
+import math
 import time
 import traceback
 from typing import Any
@@ -194,6 +195,8 @@ def expected_problems(spec: dict[str, Any], graph: Graph8 | None, goals) -> list
     why = _clearance_problem(spec["clearance"], h, w)
     if why:
         return [why]
+    if _clearance_problem(effective_clearance(spec), h, w):
+        return [f"robot radius {effective_clearance(spec)!r} does not fit the map"]
     opts = spec.get("options", {})
     if spec["call"] == "path":
         return [f"{role} {p} not free" for role, p in (("start", spec["start"]), ("goal", spec["goal"]))
@@ -212,6 +215,16 @@ def expected_problems(spec: dict[str, Any], graph: Graph8 | None, goals) -> list
         elif radius > 0.5:
             return None  # distinct cells are 1 apart: with 2 r > 1 whether the starts fit is a packing question
     return out
+
+
+def effective_clearance(spec: dict[str, Any]) -> float:
+    """The clearance plans keep: a fleet robot is a disk, so its centre keeps the larger of the
+    clearance and its radius from obstacles (goals and starts must be free at it)."""
+    c = spec["clearance"]
+    if spec["call"] != "fleet" or not isinstance(c, float) or not math.isfinite(c) or c < 0:
+        return c
+    radius = robot_radius(spec.get("options", {}), c)
+    return max(c, radius) if math.isfinite(radius) and radius > 0 else c
 
 
 def robot_radius(options: dict[str, Any], clearance: float) -> float:
@@ -274,7 +287,7 @@ def _goals(spec: dict[str, Any], grid, graph: Graph8 | None) -> tuple[Any, list[
 
 def _judge(spec: dict[str, Any], blocked, grid, goals, result, graph: Graph8) -> list[Problem]:
     """Oracle and checker on a returned plan or path."""
-    c, opts = spec["clearance"], spec.get("options", {})
+    c, opts = effective_clearance(spec), spec.get("options", {})
     if spec["call"] == "path":
         return path_result_problems(blocked, c, spec["start"], spec["goal"], result, opts, graph)
     if spec["call"] == "fleet":
@@ -312,8 +325,9 @@ def _run(spec: dict[str, Any], record: dict[str, Any]) -> None:
     """Goals, the call, then the judges: expectation, oracle and checker, determinism, file."""
     blocked = from_rows(spec["rows"])
     h, w = blocked.shape
-    usable = _clearance_problem(spec["clearance"], h, w) is None
-    graph = Graph8(blocked, spec["clearance"]) if usable else None
+    usable = _clearance_problem(spec["clearance"], h, w) is None and \
+        _clearance_problem(effective_clearance(spec), h, w) is None
+    graph = Graph8(blocked, effective_clearance(spec)) if usable else None
     grid = multigoal.OccupancyGrid(blocked)
     try:
         goals, problems = _goals(spec, grid, graph)

@@ -6,6 +6,7 @@ blocked). Sizes run from 3 to 40 cells a side, mostly small.
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 
 import numpy as np
@@ -77,7 +78,7 @@ def corridors(rng: np.random.Generator) -> Blocked:
     h, w = _size(rng, 5)
     blocked = np.ones((h, w), bool)
     points = [(int(rng.integers(h)), int(rng.integers(w))) for _ in range(int(rng.integers(2, 7)))]
-    for (y0, x0), (y1, x1) in zip(points, points[1:]):
+    for (y0, x0), (y1, x1) in itertools.pairwise(points):
         width = int(rng.integers(1, 4))
         ys = slice(min(y0, y1), max(y0, y1) + 1)
         blocked[ys, x0:x0 + width] = False  # vertical leg, then horizontal

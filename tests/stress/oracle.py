@@ -74,7 +74,7 @@ class Graph8:
             ends.append(np.column_stack([nx[ok], ny[ok]]))
         a, b = np.vstack(starts).astype(float), np.vstack(ends).astype(float)
         good = pieces_free(self.blocked, clearance, a, b)
-        for (ax, ay), (bx, by) in zip(a[good].astype(int), b[good].astype(int)):
+        for (ax, ay), (bx, by) in zip(a[good].astype(int), b[good].astype(int), strict=True):
             i, j = ay * self.w + ax, by * self.w + bx
             cost = 1.0 if ax == bx or ay == by else float(np.sqrt(2.0))
             self.neighbours[i].append((j, cost))
@@ -286,7 +286,7 @@ def ordering_problems(graph: Graph8, goals: np.ndarray, tour: list[int], order: 
             return [Problem("order", f"order=exact tour {tour} costs {got!r}, the optimum is {best!r}")]
         return []
     left = set(range(n)) - {tour[0]}
-    for cur, nxt in zip(tour, tour[1:]):
+    for cur, nxt in itertools.pairwise(tour):
         nearest = min(d[cur, j] for j in left)
         if d[cur, nxt] > nearest * (1 + LEN_TOL) + EPS:
             return [Problem("order", f"order=nearest went {cur} -> {nxt} ({d[cur, nxt]!r}) past a goal at {nearest!r}")]
@@ -526,7 +526,7 @@ def coverage_problems(plan: Any, n: int) -> list[Problem]:
     goals, each goal to exactly one robot (for robots that were planned)."""
     tours = [list(r.tour) for r in plan.robots]
     if plan.settings.get("mode") == "visit-all":
-        bad = [r.id for r, t in zip(plan.robots, tours) if sorted(t) != list(range(n))]
+        bad = [r.id for r, t in zip(plan.robots, tours, strict=True) if sorted(t) != list(range(n))]
         return [Problem("tour", f"visit-all: robots {bad} do not tour every goal")] if bad else []
     together = sorted(g for t in tours for g in t)
     if together == list(range(n)):

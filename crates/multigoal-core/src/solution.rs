@@ -223,6 +223,16 @@ pub struct Timings {
     pub total_ms: f64,
 }
 
+/// Why a run stopped early, read from its segments: the stop of the first segment that failed
+/// because of it (a stage cut short by its share of the time, with all segments planned, is
+/// not a stop of the run).
+pub fn stop_of<'a>(segments: impl IntoIterator<Item = &'a Segment>) -> Option<Stop> {
+    segments.into_iter().find_map(|s| match s.failure {
+        Some(Failure::Stopped(stop)) if s.status == SegmentStatus::Failed => Some(stop),
+        _ => None,
+    })
+}
+
 /// A complete multi-goal plan.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TourPlan {

@@ -79,6 +79,17 @@ impl Termination {
         }
     }
 
+    /// The same, with the deadline brought forward so that at most `fraction` of the time left
+    /// is used (a stage that must leave time for the stages after it). Without a deadline, the
+    /// same.
+    #[must_use]
+    pub fn share(&self, fraction: f64) -> Self {
+        match self.remaining() {
+            Some(left) => self.at_most(left.mul_f64(fraction.clamp(0.0, 1.0))),
+            None => self.clone(),
+        }
+    }
+
     /// Why to stop now, if at all. Cancellation wins over the deadline.
     pub fn reason(&self) -> Option<Stop> {
         if self.cancel.as_ref().is_some_and(|c| c.load(Ordering::Relaxed)) {
@@ -126,6 +137,14 @@ mod tests {
         flag.store(true, Ordering::Relaxed);
         assert_eq!(t.reason(), Some(Stop::Cancelled));
         assert!(t.at_most_ms(1e9).cancelled());
+    }
+
+    #[test]
+    fn a_share_leaves_time_for_what_follows() {
+        let run = Termination::within_seconds(Some(100.0));
+        let half = run.share(0.5).remaining().unwrap();
+        assert!(half <= Duration::from_secs(50) && half > Duration::from_secs(49));
+        assert_eq!(Termination::never().share(0.5).remaining(), None);
     }
 
     #[test]

@@ -1,4 +1,5 @@
-"""Helpers shared by the file parsers: bounded reading, lazy line splitting, safe messages."""
+"""Helpers shared by the file readers and writers: bounded reading, lazy line splitting, safe
+messages, and writing a file in one step (:func:`replacing`)."""
 
 from __future__ import annotations
 
@@ -6,12 +7,15 @@ import math
 import os
 import re
 import reprlib
+import secrets
 from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from os import PathLike
 from pathlib import Path
 from typing import Any
 
 __all__ = ["LimitErrorFactory", "check_byte_limit", "check_positive_limit", "describe", "iter_lines", "one_line",
-           "read_limited", "shorten"]
+           "read_limited", "replacing", "shorten", "write_text"]
 
 #: Builds the format's limit error: ``(message, path=, limit=, option=, what=, value=)``.
 LimitErrorFactory = Callable[..., Exception]
@@ -106,3 +110,37 @@ def shorten(text: str, limit: int = 60) -> str:
     """``text`` cut to about ``limit`` characters and put on one line, without quotes: for
     names (keys, keywords) shown as they are."""
     return one_line(text, limit)
+
+
+@contextmanager
+def replacing(path: str | PathLike[str]) -> Iterator[Path]:
+    """A new, empty temporary file in the folder of ``path`` (created if missing) for the block to
+    write; when the block ends, the file is flushed to disk and renamed to ``path`` in one step.
+    If the block raises (Ctrl-C included), the temporary file is removed and ``path`` is left as
+    it was, so an interrupted run never leaves a half-written file. The temporary name keeps the
+    suffix of ``path`` (writers such as matplotlib pick the format from it) and starts with a dot.
+    """
+    target = Path(path)
+    target.parent.mkdir(parents=True, exist_ok=True)
+    while True:
+        temp = target.with_name(f".{target.name}.{secrets.token_hex(4)}.tmp{target.suffix}")
+        try:  # O_EXCL: never a file someone else is writing; mode 0o666 less the umask, as open() gives
+            os.close(os.open(temp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+            break
+        except FileExistsError:
+            continue
+    try:
+        yield temp
+        with open(temp, "rb+") as f:
+            os.fsync(f.fileno())
+        os.replace(temp, target)
+    except BaseException:
+        temp.unlink(missing_ok=True)
+        raise
+
+
+def write_text(path: str | PathLike[str], text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` through :func:`replacing`; returns the path."""
+    with replacing(path) as temp:
+        temp.write_text(text, encoding="utf-8")
+    return Path(path)

@@ -42,7 +42,7 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Iterable, Iterator
+from collections.abc import Iterable, Iterator, Sized
 from numbers import Integral, Real
 from os import PathLike
 from pathlib import Path
@@ -52,7 +52,7 @@ import numpy as np
 
 from ..exceptions import (GoalFormatError, GoalLimitError, InvalidGoalError, InvalidParameterError,
                           MapFileNotFoundError, NonFiniteCoordinateError)
-from ._files import check_positive_limit, describe, iter_lines, read_limited
+from ._files import check_positive_limit, describe, iter_lines, read_limited, write_text
 from ._json import load_json
 from .limits import DEFAULT_LIMITS
 
@@ -187,7 +187,8 @@ def _show(goal: tuple[Any, Any]) -> str:
 
 def _goal_tuple(goal: tuple[Any, Any]) -> tuple[float, float]:
     """A goal as a pair of Python numbers, for the exception's ``goal`` attribute."""
-    return tuple(v.item() if isinstance(v, np.generic) else v for v in goal)  # type: ignore[return-value]
+    x, y = (v.item() if isinstance(v, np.generic) else v for v in goal)
+    return x, y
 
 
 def _to_array(goals: Iterable[tuple[Any, Any]], source: Any) -> np.ndarray:
@@ -227,7 +228,7 @@ def parse_goals(obj: Any, source: Any = None, *, max_goals: int = DEFAULT_LIMITS
         return _parse_array(obj, source)
     if isinstance(obj, (str, bytes)) or not isinstance(obj, Iterable):
         raise GoalFormatError(f"expected a list of [x, y] pairs, got {type(obj).__name__}", path=source)
-    if hasattr(obj, "__len__") and len(obj) > max_goals:
+    if isinstance(obj, Sized) and len(obj) > max_goals:
         raise _too_many_goals(len(obj), max_goals, source)
     return _to_array(_pairs(obj, source, max_goals), source)
 
@@ -448,4 +449,4 @@ def write_goals_csv(goals: Any, path: StrPath) -> None:
     ``x,y`` line per goal."""
     cells = parse_goals(goals)
     lines = ["x,y", *(f"{x},{y}" for x, y in cells.tolist())]
-    Path(path).write_text("\n".join(lines) + "\n", encoding="utf-8")
+    write_text(path, "\n".join(lines) + "\n")  # in one step: a temporary file renamed into place

@@ -65,17 +65,20 @@ from dataclasses import dataclass
 from numbers import Integral, Real
 from os import PathLike
 from pathlib import Path
-from typing import IO, Any, TypeVar
+from typing import IO, TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 import yaml
 from PIL import Image, UnidentifiedImageError
 
-from ..exceptions import (InvalidParameterError, MapFileNotFoundError, MapFormatError, MapLimitError, MapSizeError,
-                          MultigoalError)
-from ..grid import DEFAULT_MAX_CELLS, OccupancyGrid
-from ._files import check_byte_limit, check_positive_limit, describe, one_line, read_limited
+from .. import _core
+from ..exceptions import (InternalError, InvalidParameterError, MapFileNotFoundError, MapFormatError, MapLimitError,
+                          MapSizeError, MultigoalError)
+from ._files import check_byte_limit, check_positive_limit, describe, one_line, read_limited, replacing
 from .limits import DEFAULT_LIMITS
+
+if TYPE_CHECKING:  # for annotations only: this module builds grids through _grid_type (see there)
+    from ..grid import OccupancyGrid
 
 __all__ = [
     "load_image_map",
@@ -83,8 +86,24 @@ __all__ = [
     "load_movingai_map",
     "load_npy_map",
     "load_ros_map",
+    "register_grid_type",
     "write_movingai_map",
 ]
+
+#: Default limit on the cells of a map (the same as :data:`multigoal.grid.DEFAULT_MAX_CELLS`).
+DEFAULT_MAX_CELLS: int = _core.DEFAULT_MAX_CELLS
+
+#: The class of the grids the loaders return. :mod:`multigoal.grid` depends on this module (for
+#: ``OccupancyGrid.load``) and registers :class:`~multigoal.grid.OccupancyGrid` here once it is
+#: defined, so this module needs no import of it and the two form no import cycle. Importing any
+#: part of the package imports ``multigoal.grid`` first, so the class is always registered.
+_grid_type: type[OccupancyGrid] | None = None
+
+
+def register_grid_type(grid_type: type[OccupancyGrid]) -> None:
+    """Set the class the loaders build (done by :mod:`multigoal.grid`; not for users)."""
+    global _grid_type  # noqa: PLW0603 -- the one registration point, set once at import
+    _grid_type = grid_type
 
 StrPath = str | PathLike[str]
 _T = TypeVar("_T")
@@ -233,7 +252,10 @@ def _make_grid(blocked: np.ndarray, path: Path, limit: int, *, resolution: float
                origin: tuple[float, float, float] | None = None) -> OccupancyGrid:
     """The grid of a loaded file, with ``source`` set to the file name."""
     height, width = blocked.shape
-    return _guard_memory(lambda: OccupancyGrid(blocked, resolution=resolution, origin=origin, source=str(path),
+    grid_type = _grid_type
+    if grid_type is None:  # multigoal.grid registers itself when imported, before any loader can run
+        raise InternalError("internal error: no grid type registered with multigoal.io.maps")
+    return _guard_memory(lambda: grid_type(blocked, resolution=resolution, origin=origin, source=str(path),
                                                max_cells=limit), width, height, limit, path)
 
 
@@ -362,15 +384,17 @@ def _rest_is_blank(f: IO[bytes]) -> bool:
 def write_movingai_map(grid: OccupancyGrid | np.ndarray, path: StrPath) -> None:
     """Write a grid (or a 2-D bool array, ``True`` = blocked) as a MovingAI ``.map`` file:
     ``type octile``, ``height H``, ``width W``, ``map``, then the rows, ``.`` free and ``@``
-    blocked, with ``\\n`` line endings."""
-    blocked = grid.blocked if isinstance(grid, OccupancyGrid) else np.asarray(grid)
+    blocked, with ``\\n`` line endings. The file is written in one step (a temporary file renamed
+    into place)."""
+    blocked = np.asarray(getattr(grid, "blocked", grid))
     if blocked.ndim != 2:
         raise MapFormatError(f"expected a 2-D array, got shape {blocked.shape}", path=path)
     height, width = blocked.shape
     chars = np.where(blocked != 0, ord("@"), ord(".")).astype(np.uint8)
     rows = np.concatenate([chars, np.full((height, 1), ord("\n"), dtype=np.uint8)], axis=1)
     header = f"type octile\nheight {height}\nwidth {width}\nmap\n".encode("ascii")
-    Path(path).write_bytes(header + rows.tobytes())
+    with replacing(path) as temp:
+        temp.write_bytes(header + rows.tobytes())
 
 
 # --------------------------------------------------------------------------------------------
@@ -394,7 +418,8 @@ def load_image_map(path: StrPath, *, threshold: float = 0.5, max_cells: int = DE
     level = _check_threshold(threshold)
     byte_limit = check_positive_limit(max_bytes, "max_bytes")
     grey = _read_grey(p, limit, byte_limit, average=False)
-    return _make_grid(_guard_memory(lambda: grey / 255.0 < level, *grey.shape[::-1], limit, p), p, limit)
+    height, width = grey.shape
+    return _make_grid(_guard_memory(lambda: grey / 255.0 < level, width, height, limit, p), p, limit)
 
 
 def _read_grey(path: Path, limit: int, byte_limit: int, *, average: bool) -> np.ndarray:
@@ -426,8 +451,8 @@ def _pillow(call: Callable[[], _T], path: Path) -> _T:
     except (MultigoalError, MemoryError):
         raise
     except Image.DecompressionBombError as exc:
-        raise MapFormatError(f"Pillow refuses to open the image as a possible decompression bomb ({one_line(exc)})",
-                             path=path) from None
+        raise MapFormatError("Pillow refuses to open the image as a possible decompression bomb "
+                             f"({one_line(str(exc))})", path=path) from None
     except UnidentifiedImageError:
         known = path.suffix.lower() in Image.registered_extensions()
         raise MapFormatError("Pillow cannot read it as an image" if known else
@@ -478,7 +503,8 @@ def _image_pixels(image: Image.Image, *, average: bool, path: Path) -> np.ndarra
 def _grey_levels(pixels: np.ndarray) -> np.ndarray:
     """Grey levels 0..255 (float) of the pixels of :func:`_image_pixels`."""
     if pixels.ndim == 3:  # RGBA: the mean of the colour channels, alpha left out
-        return pixels[:, :, :3].sum(axis=2, dtype=np.uint16) / 3.0
+        grey: np.ndarray = pixels[:, :, :3].sum(axis=2, dtype=np.uint16) / 3.0
+        return grey
     if pixels.dtype != np.uint8:  # 16/32-bit grey
         return np.clip(pixels.astype(np.float64), 0, 65535) / 257.0
     return pixels.astype(np.float64)
@@ -523,7 +549,8 @@ def load_ros_map(path: StrPath, *, unknown_blocked: bool = True, max_cells: int 
     meta = _read_ros_yaml(p, check_positive_limit(max_yaml_bytes, "max_yaml_bytes"))
     image = _existing_file(meta.image, "map image", field="image", named_by=p)
     grey = _read_grey(image, limit, byte_limit, average=True)
-    occupied, free = _guard_memory(lambda: _ros_classify(grey, meta), *grey.shape[::-1], limit, image)
+    height, width = grey.shape
+    occupied, free = _guard_memory(lambda: _ros_classify(grey, meta), width, height, limit, image)
     blocked = ~free if unknown_blocked else occupied
     return _make_grid(blocked, p, limit, resolution=meta.resolution, origin=meta.origin)
 

@@ -399,7 +399,8 @@ def _edge_lengths(coords: np.ndarray | Sequence[Sequence[float]], tour: Sequence
         raise InvalidParameterError(f"tour has a node index outside 0..{len(pts) - 1}", name="tour", value=tour)
     a = pts[order]
     d = np.roll(a, -1, axis=0) - a
-    return np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
+    lengths: np.ndarray = np.sqrt(d[:, 0] * d[:, 0] + d[:, 1] * d[:, 1])
+    return lengths
 
 
 def tsplib_length(coords: np.ndarray | Sequence[Sequence[float]], tour: Sequence[int]) -> int:

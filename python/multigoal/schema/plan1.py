@@ -35,6 +35,10 @@ _Where = tuple[Any, ...]
 
 _PLAN_STATUS = ("ok", "partial", "failed")
 _SEGMENT_STATUS = ("ok", "fallback", "failed")
+#: Why a run stopped early (``stopped``) and why a segment failed or fell back (``reason``): the
+#: core's codes (``multigoal.options.REASONS``; a test keeps the three lists equal).
+_STOPS = ("time_limit", "cancelled")
+_REASONS = ("no_path", "bnm_stuck", "planner_time_limit", "time_limit", "cancelled", "fleet_blocked")
 _MODES = ("visit-all", "split")
 
 
@@ -122,7 +126,8 @@ def _object(value: Any, where: _Where, required: tuple[str, ...]) -> dict[str, A
     for key in required:
         if key not in value:
             raise _Problem(where, f"{key!r} is a required property")
-    return value
+    obj: dict[str, Any] = value
+    return obj
 
 
 def _enum(value: Any, where: _Where, choices: tuple[str, ...]) -> None:
@@ -187,6 +192,8 @@ def _plan(data: Any) -> None:
     _settings(doc["settings"], ("settings",))
     _tuples(doc["goals"], ("goals",), 2)
     _enum(doc["status"], ("status",), _PLAN_STATUS)
+    if "stopped" in doc:
+        _enum(doc["stopped"], ("stopped",), _STOPS)
     _number(doc, "length", (), minimum=0)
     robots = doc["robots"]
     _type(robots, ("robots",), "array")
@@ -254,6 +261,8 @@ def _segment(value: Any, where: _Where) -> None:
         _type(s["message"], where + ("message",), "string")
     elif s["status"] in ("fallback", "failed"):
         raise _Problem(where, "'message' is a required property")
+    if "reason" in s:
+        _enum(s["reason"], where + ("reason",), _REASONS)
     if "initial_path" in s:
         _tuples(s["initial_path"], where + ("initial_path",), 2)
     _tuples(s["path"], where + ("path",), 2)

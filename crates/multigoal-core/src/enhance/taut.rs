@@ -14,8 +14,10 @@ use std::sync::Arc;
 use crate::cell::{polyline_length, Cell, Point};
 use crate::map::collision::{for_each_candidate, CollisionModel};
 use crate::map::grid::{OccupancyGrid, DEFAULT_MAX_CELLS};
-use crate::segment::exact::{exact_path, ExactStatus};
+use crate::segment::exact::{exact_path_with, ExactStatus};
+use crate::segment::tangent::convex_corners;
 use crate::settings::ExactSettings;
+use crate::termination::Termination;
 
 /// A taut path and its exact length.
 #[derive(Debug, Clone, PartialEq)]
@@ -60,7 +62,12 @@ fn corridor(grid: &OccupancyGrid, path: &[Point], margin: i64) -> (i64, i64, usi
 /// The shortest path through the corridor of `path`, which must run between two cell centres
 /// and be free in `model`. `None` if the path does not start and end at cell centres or the
 /// exact search gives up (time limit); the caller then keeps the path it had.
-pub fn taut_path(model: &CollisionModel, path: &[Point], settings: &ExactSettings) -> Option<TautPath> {
+pub fn taut_path(
+    model: &CollisionModel,
+    path: &[Point],
+    settings: &ExactSettings,
+    stop: &Termination,
+) -> Option<TautPath> {
     let (first, last) = (*path.first()?, *path.last()?);
     if path.len() <= 2 {
         return Some(TautPath { points: path.to_vec(), length: polyline_length(path) });
@@ -71,7 +78,8 @@ pub fn taut_path(model: &CollisionModel, path: &[Point], settings: &ExactSetting
     let (x0, y0, w, h, blocked) = corridor(model.grid(), path, margin);
     let window = Arc::new(OccupancyGrid::new(w, h, blocked, DEFAULT_MAX_CELLS.max(w * h)).ok()?);
     let local = CollisionModel::new(window, model.clearance()).ok()?;
-    let found = exact_path(&local, Cell::new(a.x - x0, a.y - y0), Cell::new(b.x - x0, b.y - y0), settings);
+    let (from, to) = (Cell::new(a.x - x0, a.y - y0), Cell::new(b.x - x0, b.y - y0));
+    let found = exact_path_with(&local, &convex_corners(local.grid()), from, to, settings, stop);
     if found.status != ExactStatus::Found {
         return None;
     }
@@ -94,7 +102,7 @@ mod tests {
             let found = astar(&model, grid.cell(s), grid.cell(t));
             prop_assume!(found.cells.len() > 2);
             let path: Vec<Point> = found.cells.iter().map(|c| c.centre()).collect();
-            let taut = taut_path(&model, &path, &ExactSettings::default()).expect("taut path");
+            let taut = taut_path(&model, &path, &ExactSettings::default(), &Termination::never()).expect("taut path");
             prop_assert!(taut.length <= polyline_length(&path) + 1e-9);
             prop_assert!(polyline_length(&taut.points) >= taut.length - 1e-9);
             for w in taut.points.windows(2) {

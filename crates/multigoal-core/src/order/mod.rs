@@ -31,10 +31,10 @@ pub fn euclidean_matrix(points: &[Point]) -> Vec<f64> {
 }
 
 /// The distance matrix of the goals under `distance`.
-pub fn distance_matrix(model: &CollisionModel, goals: &[Cell], distance: Distance) -> Vec<f64> {
+pub fn distance_matrix(model: &CollisionModel, goals: &[Cell], distance: Distance, stop: &Termination) -> Vec<f64> {
     match distance {
         Distance::Euclidean => euclidean_matrix(&goals.iter().map(|g| g.centre()).collect::<Vec<_>>()),
-        Distance::Geodesic => geodesic_matrix(model, goals),
+        Distance::Geodesic => geodesic_matrix(model, goals, stop),
     }
 }
 

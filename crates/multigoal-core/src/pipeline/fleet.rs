@@ -11,10 +11,11 @@ use crate::map::collision::CollisionModel;
 use crate::options::{Enhance, FleetMode, Planner};
 use crate::order::allocate::{allocate, AllocateSettings};
 use crate::order::{distance_matrix, order_matrix};
+use crate::pipeline::tour::ORDER_SHARE;
 use crate::problem::FleetProblem;
 use crate::segment::planners::SegmentPlanners;
 use crate::settings::{FleetSettings, TourSettings};
-use crate::solution::{elapsed_ms, PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
+use crate::solution::{elapsed_ms, stop_of, PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
 use crate::termination::Termination;
 
 /// The goal routes of every robot (goal indices in visiting order).
@@ -27,7 +28,7 @@ fn routes(
 ) -> Result<Vec<Vec<usize>>> {
     let (m, n) = (starts.len(), goals.len());
     let nodes: Vec<Cell> = starts.iter().chain(goals).copied().collect();
-    let d = distance_matrix(model, &nodes, settings.tour.distance);
+    let d = distance_matrix(model, &nodes, settings.tour.distance, stop);
     match settings.mode {
         FleetMode::VisitAll => (0..m)
             .map(|r| {
@@ -37,11 +38,12 @@ fn routes(
                     .flat_map(|&a| idx.iter().map(move |&b| (a, b)))
                     .map(|(a, b)| d[a * (m + n) + b])
                     .collect();
+                // each robot's ordering gets an equal part of what is left for ordering
                 let tour = order_matrix(
                     &sub,
                     n + 1,
                     &TourSettings { seed: settings.tour.seed.wrapping_add(r as u64), ..settings.tour },
-                    stop,
+                    &stop.share(1.0 / (m - r) as f64),
                 )?;
                 Ok(tour[1..].iter().map(|&k| k - 1).collect())
             })
@@ -128,7 +130,7 @@ pub fn plan_fleet_tours(problem: &FleetProblem, stop: &Termination) -> Result<To
     let (model, goals, starts, settings) = (problem.model(), problem.goals(), problem.starts(), problem.settings());
     let radius = problem.radius();
     let t_order = Instant::now();
-    let routes = routes(model, goals, starts, settings, stop)?;
+    let routes = routes(model, goals, starts, settings, &stop.share(ORDER_SHARE))?;
     let order_ms = elapsed_ms(t_order);
     let t_paths = Instant::now();
     let mut planners = SegmentPlanners::new(model);
@@ -151,7 +153,8 @@ pub fn plan_fleet_tours(problem: &FleetProblem, stop: &Termination) -> Result<To
     let status = PlanStatus::from_segments(segments);
     let length = total(robots.iter().map(|r| r.length));
     let timings = Timings { distances_ms: 0.0, order_ms, paths_ms, enhance_ms, total_ms: elapsed_ms(t0) };
-    Ok(TourPlan { status, goals: goals.to_vec(), robots, length, timings, stopped: stop.reason() })
+    let stopped = stop_of(robots.iter().flat_map(|r| &r.segments));
+    Ok(TourPlan { status, goals: goals.to_vec(), robots, length, timings, stopped })
 }
 
 /// Timing-preserving PEM over every robot, each against the final trajectories of the others.

@@ -54,7 +54,7 @@ pub fn plan_segment(
     match raw {
         Ok(path) => {
             let t = Instant::now();
-            enhance_into(planners.model(), &mut segment, settings, planner, path);
+            enhance_into(planners.model(), &mut segment, settings, planner, path, stop);
             timings.enhance_ms += elapsed_ms(t);
         }
         Err(why) => {
@@ -74,11 +74,12 @@ fn enhance_into(
     settings: &TourSettings,
     planner: Planner,
     raw: RawPath,
+    stop: &Termination,
 ) {
     let (path, exact) = match settings.enhance {
         Enhance::None => (raw.points.clone(), raw.exact_length),
         Enhance::Pem => (enhance(model, &raw.points), None),
-        Enhance::Taut => match taut_path(model, &raw.points, &settings.exact) {
+        Enhance::Taut => match taut_path(model, &raw.points, &settings.exact, stop) {
             Some(t) => (t.points, Some(t.length)),
             None => (raw.points.clone(), raw.exact_length),
         },

@@ -8,8 +8,13 @@ use crate::order::{distance_matrix, order_matrix};
 use crate::pipeline::segment::plan_segment;
 use crate::problem::{PointQuery, TourProblem};
 use crate::segment::planners::SegmentPlanners;
-use crate::solution::{elapsed_ms, PlanStatus, RobotPlan, Segment, Timings, TourPlan};
+use crate::solution::{elapsed_ms, stop_of, PlanStatus, RobotPlan, Segment, Timings, TourPlan};
 use crate::termination::Termination;
+
+/// The share of a time limit that goal distances and ordering may use; the segments get the
+/// rest. Half: with a limit, a tour of thousands of goals then has both an order (the best the
+/// GA found so far) and paths for the segments planned in the other half.
+pub const ORDER_SHARE: f64 = 0.5;
 
 /// Plans a closed tour for one robot that starts at the first goal of the tour, visits every
 /// goal once and returns. A segment that cannot be planned is kept with status `failed`; the
@@ -22,10 +27,12 @@ pub fn plan_tour(problem: &TourProblem, stop: &Termination) -> Result<TourPlan> 
     let t0 = Instant::now();
     let (model, goals, settings) = (problem.model(), problem.goals(), problem.settings());
     let t_distances = Instant::now();
-    let d = distance_matrix(model, goals, settings.distance);
+    // under a time limit, distances and ordering leave time for the segments
+    let before_segments = stop.share(ORDER_SHARE);
+    let d = distance_matrix(model, goals, settings.distance, &before_segments);
     let distances_ms = elapsed_ms(t_distances);
     let t_order = Instant::now();
-    let order = order_matrix(&d, goals.len(), settings, stop)?;
+    let order = order_matrix(&d, goals.len(), settings, &before_segments)?;
     let mut timings = Timings { distances_ms, order_ms: elapsed_ms(t_order), ..Timings::default() };
     let mut planners = SegmentPlanners::new(model);
     let mut segments = Vec::with_capacity(order.len());
@@ -37,7 +44,8 @@ pub fn plan_tour(problem: &TourProblem, stop: &Termination) -> Result<TourPlan> 
     let status = PlanStatus::from_segments(&segments);
     let robot = RobotPlan { id: 0, start: goals[order[0]].centre(), tour: order, segments, length, trajectory: None };
     timings.total_ms = elapsed_ms(t0);
-    Ok(TourPlan { status, goals: goals.to_vec(), robots: vec![robot], length, timings, stopped: stop.reason() })
+    let stopped = stop_of(&robot.segments);
+    Ok(TourPlan { status, goals: goals.to_vec(), robots: vec![robot], length, timings, stopped })
 }
 
 /// The path of a point-to-point query (planner, fallback, enhancement), as one segment.
