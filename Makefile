@@ -27,6 +27,7 @@ rust-test:
 lint: install
 	cargo clippy -q --workspace --all-targets -- -D warnings
 	cargo fmt --all --check
+	RUSTDOCFLAGS="-D warnings" cargo doc -q -p multigoal-core --no-deps
 	$(VENV)/bin/ruff check .
 	$(VENV)/bin/mypy python/multigoal
 	@if cargo tree -p multigoal-core -e normal | grep -qE 'pyo3|numpy'; then \

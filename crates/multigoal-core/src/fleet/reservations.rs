@@ -70,7 +70,7 @@ pub fn min_distance(d0: (f64, f64), dv: (f64, f64), len: f64) -> f64 {
 }
 
 /// The smallest distance between the centres of two robots of `radius` that the planners
-/// accept: `2 r` less the tolerance [`SEPARATION_EPS`].
+/// accept: `2 r` less the tolerance `SEPARATION_EPS`.
 pub fn min_separation(radius: f64) -> f64 {
     2.0 * radius - SEPARATION_EPS
 }

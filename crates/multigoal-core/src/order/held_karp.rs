@@ -1,6 +1,6 @@
 //! Exact goal ordering by the Held-Karp dynamic programme over subsets.
 //!
-//! [`shortest_path`] is the programme proper, for open and closed sequences alike: from a fixed
+//! `shortest_path` is the programme proper, for open and closed sequences alike: from a fixed
 //! start through `k` nodes to a fixed end. Entry `(S, j)` of its table is the length of the
 //! shortest path that leaves the start, visits exactly the nodes of `S` and ends at `j` in `S`.
 //! That is 2^k k lengths (f64) plus as many parents (u8), and O(2^k k^2) time, which is why the

@@ -3,7 +3,7 @@
 //!
 //! A path is `seq` = first node, inner nodes, last node; only the inner nodes move. A closed
 //! tour from node 0 is the path `0, .., 0`; an open route ends at a node at distance 0 from
-//! every other. [`improve_path`] tries every move (O(k^2) per pass), [`improve_path_near`]
+//! every other. `improve_path` tries every move (O(k^2) per pass), `improve_path_near`
 //! only moves that put a node next to one of its nearest nodes (O(k K) per pass). Both apply
 //! moves as soon as found, until no move shortens the path by more than `eps`.
 

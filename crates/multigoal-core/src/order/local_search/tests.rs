@@ -1,0 +1,199 @@
+//! Tests of the local search: brute force on small instances, TSPLIB optima, the stop.
+use super::*;
+use crate::error::PlanError;
+
+/// [`improve_tour`] on a raw matrix, checked as [`crate::order::order_matrix`] does.
+fn ls(d: &[f64], n: usize, s: &LocalSearchSettings) -> Result<Vec<usize>> {
+    s.validate()?;
+    improve_tour(&DistanceMatrix::new(d.to_vec(), n)?, s, &Termination::never())
+}
+
+fn euclidean(pts: &[(f64, f64)]) -> Vec<f64> {
+    let n = pts.len();
+    (0..n * n).map(|k| (pts[k / n].0 - pts[k % n].0).hypot(pts[k / n].1 - pts[k % n].1)).collect()
+}
+
+fn random_points(n: usize, rng: &mut ChaCha8Rng) -> Vec<(f64, f64)> {
+    (0..n).map(|_| (rng.random_range(0.0..100.0), rng.random_range(0.0..100.0))).collect()
+}
+
+fn length(tour: &[usize], d: &[f64], n: usize) -> f64 {
+    tour_length(tour, |a, b| d[a * n + b])
+}
+
+fn assert_tour(tour: &[usize], n: usize) {
+    let mut sorted = tour.to_vec();
+    sorted.sort_unstable();
+    assert_eq!(sorted, (0..n).collect::<Vec<_>>());
+    if n > 0 {
+        assert_eq!(tour[0], 0);
+    }
+}
+
+fn settings(kicks: usize, seed: u64) -> LocalSearchSettings {
+    LocalSearchSettings { time_limit_ms: 60_000.0, max_kicks: Some(kicks), seed, ..LocalSearchSettings::default() }
+}
+
+#[test]
+fn tours_are_valid_and_not_longer_than_nearest_neighbour() {
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    for n in (0..12).chain([20, 57, 120]) {
+        let d = euclidean(&random_points(n, &mut rng));
+        let tour = ls(&d, n, &settings(300, n as u64)).unwrap();
+        assert_tour(&tour, n);
+        let nn = nearest_neighbour(n, |a, b| d[a * n + b]);
+        assert!(length(&tour, &d, n) <= length(&nn, &d, n) + 1e-9, "n = {n}");
+    }
+}
+
+#[test]
+fn local_optimum_alone_is_valid() {
+    // No kicks at all: construction plus one local search.
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let n = 200;
+    let d = euclidean(&random_points(n, &mut rng));
+    let tour = ls(&d, n, &settings(0, 0)).unwrap();
+    assert_tour(&tour, n);
+    let nn = nearest_neighbour(n, |a, b| d[a * n + b]);
+    assert!(length(&tour, &d, n) < 0.95 * length(&nn, &d, n));
+}
+
+#[test]
+fn finds_the_brute_force_optimum_on_small_instances() {
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for trial in 0..150 {
+        let n = 4 + trial % 6;
+        let d = euclidean(&random_points(n, &mut rng));
+        let tour = ls(&d, n, &settings(200, trial as u64)).unwrap();
+        assert_tour(&tour, n);
+        let opt = crate::order::testing::brute_force(&d, n);
+        let got = length(&tour, &d, n);
+        assert!((got - opt).abs() < 1e-9, "trial {trial}, n = {n}: {got} vs {opt}");
+    }
+}
+
+#[test]
+fn same_seed_same_tour() {
+    let mut rng = ChaCha8Rng::seed_from_u64(4);
+    let n = 80;
+    let d = euclidean(&random_points(n, &mut rng));
+    let s = settings(2000, 9);
+    let first = ls(&d, n, &s).unwrap();
+    assert_eq!(first, ls(&d, n, &s).unwrap());
+}
+
+#[test]
+fn points_on_a_circle_are_visited_in_circle_order() {
+    let n = 60;
+    // Scrambled listing: goal i sits at angle step (i * 7 mod n).
+    let at: Vec<usize> = (0..n).map(|i| i * 7 % n).collect();
+    let pts: Vec<(f64, f64)> = at
+        .iter()
+        .map(|&k| {
+            let t = std::f64::consts::TAU * k as f64 / n as f64;
+            (100.0 * t.cos(), 100.0 * t.sin())
+        })
+        .collect();
+    let d = euclidean(&pts);
+    let tour = ls(&d, n, &settings(2000, 5)).unwrap();
+    assert_tour(&tour, n);
+    for w in tour.windows(2) {
+        let step = (at[w[1]] + n - at[w[0]]) % n;
+        assert!(step == 1 || step == n - 1, "{tour:?}");
+    }
+}
+
+#[test]
+fn unit_grid_of_36_points_has_length_36() {
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    let mut pts: Vec<(f64, f64)> = (0..36).map(|i| ((i % 6) as f64, (i / 6) as f64)).collect();
+    // Shuffle the listing so that the construction does not start from the answer.
+    for i in (1..pts.len()).rev() {
+        pts.swap(i, rng.random_range(0..=i));
+    }
+    let d = euclidean(&pts);
+    for seed in 0..3 {
+        let tour = ls(&d, 36, &settings(3000, seed)).unwrap();
+        assert_tour(&tour, 36);
+        assert!((length(&tour, &d, 36) - 36.0).abs() < 1e-9, "seed {seed}: {}", length(&tour, &d, 36));
+    }
+}
+
+#[test]
+fn degenerate_instances_terminate() {
+    // All goals in one place, and goals stacked two by two on a line.
+    let n = 12;
+    let zero = vec![0.0; n * n];
+    let tour = ls(&zero, n, &settings(500, 0)).unwrap();
+    assert_tour(&tour, n);
+    let pts: Vec<(f64, f64)> = (0..n).map(|i| ((i / 2) as f64, 0.0)).collect();
+    let d = euclidean(&pts);
+    let tour = ls(&d, n, &settings(500, 0)).unwrap();
+    assert_tour(&tour, n);
+    assert!((length(&tour, &d, n) - 10.0).abs() < 1e-9);
+}
+
+#[test]
+fn bad_inputs_are_refused() {
+    let n = 6;
+    let mut d = vec![1.0; n * n];
+    d[n + 4] = f64::INFINITY;
+    let err = ls(&d, n, &LocalSearchSettings::default()).unwrap_err();
+    match err {
+        PlanError::InvalidParameter { name, message } => {
+            assert_eq!(name, "distances");
+            assert!(message.contains("distance from goal 1 to goal 4 is not finite"), "{message}");
+        }
+        other => panic!("unexpected error {other:?}"),
+    }
+    d[n + 4] = f64::NAN;
+    assert!(ls(&d, n, &LocalSearchSettings::default()).is_err());
+    let d = vec![1.0; n * n];
+    for bad in [
+        LocalSearchSettings { time_limit_ms: 0.0, ..LocalSearchSettings::default() },
+        LocalSearchSettings { time_limit_ms: f64::NAN, ..LocalSearchSettings::default() },
+        LocalSearchSettings { neighbours: 0, ..LocalSearchSettings::default() },
+    ] {
+        assert!(matches!(ls(&d, n, &bad), Err(PlanError::InvalidParameter { .. })), "{bad:?}");
+    }
+}
+
+#[test]
+fn or_opt_moves_keep_the_tour_consistent() {
+    // Random Or-opt and 2-opt moves on a small ring, checked against a recomputed length.
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    for n in 4..12 {
+        let d = euclidean(&random_points(n, &mut rng));
+        let k = n - 1;
+        let dm = DistanceMatrix::new(d.clone(), n).unwrap();
+        let neigh = dm.neighbour_lists(k);
+        let mut s = Search::new(dm.clone(), neigh, k, (0..n).collect());
+        for _ in 0..200 {
+            let a = rng.random_range(0..n);
+            let before = tour_length(&s.tour.order, |a, b| dm.get(a, b));
+            if let Some((mv, gain)) = s.best_move(a) {
+                s.apply(mv);
+                let after = tour_length(&s.tour.order, |a, b| dm.get(a, b));
+                assert!((before - after - gain).abs() < 1e-9, "n = {n}, {mv:?}");
+            }
+            let before = tour_length(&s.tour.order, |a, b| dm.get(a, b));
+            let delta = s.kick(&mut rng);
+            let after = tour_length(&s.tour.order, |a, b| dm.get(a, b));
+            assert!((after - before - delta).abs() < 1e-9, "n = {n}: kick");
+            for (i, &g) in s.tour.order.iter().enumerate() {
+                assert_eq!(s.tour.pos[g], i);
+            }
+        }
+    }
+}
+
+#[test]
+fn a_stopped_run_returns_a_valid_tour() {
+    let mut rng = ChaCha8Rng::seed_from_u64(10);
+    let n = 300;
+    let d = DistanceMatrix::new(euclidean(&random_points(n, &mut rng)), n).unwrap();
+    let tour = improve_tour(&d, &settings(1000, 0), &Termination::within_seconds(Some(0.0))).unwrap();
+    assert_tour(&tour, n);
+    let nn = nearest_neighbour(n, |a, b| d.get(a, b));
+    assert!(tour_length(&tour, |a, b| d.get(a, b)) <= tour_length(&nn, |a, b| d.get(a, b)) + 1e-9);
+}
