@@ -308,7 +308,7 @@ use DefaultValue as D;
 pub const OPTIONS: &[OptionSpec] = &[
     spec("seed", "seed", "--seed", Kind::Int { min: 0, max: u64::MAX }, D::Int(0), Group::Run, "seed of every random choice; equal seeds give equal plans"),
     spec("clearance", "clearance", "--clearance", float(0.0, false, MAX_DISTANCE), D::Float(0.5), Group::Run, "cells every path keeps from obstacle squares and the map border (0.5: no corner cutting)"),
-    spec("time_limit", "time_limit", "--time-limit", float(0.0, true, 1e9), D::Unset, Group::Run, "seconds the whole run may take; when reached, the plan so far is returned with status partial (default: no limit)"),
+    spec("time_limit", "time_limit", "--time-limit", float(0.0, true, 1e9), D::Unset, Group::Run, "seconds the whole run may take; when reached it returns what it has: the best order so far, unplanned segments failed with reason time_limit (default: no limit)"),
     spec("order", "order", "--order", Kind::Choice(Order::CHOICES), D::Text("ga"), Group::Order, "goal ordering"),
     spec("distance", "distance", "--distance", Kind::Choice(Distance::CHOICES), D::Text("euclidean"), Group::Order, "what the ordering minimises"),
     spec("exact_limit", "exact_limit", "--exact-limit", Kind::Int { min: 0, max: MAX_EXACT_LIMIT as u64 }, D::Int(DEFAULT_EXACT_LIMIT as u64), Group::Order, "most goals order exact accepts (time and memory grow as 2^n)"),

@@ -1,6 +1,8 @@
-//! Fleets: several robots planned together, never closer than twice their radius.
+//! Stage 6, timing: several robots planned together in space-time, never closer than twice
+//! their radius ([`crate::pipeline::fleet`] orders or allocates the goals and calls this stage).
 //!
-//! Motion model: robots are disks of radius `r` moving along their polylines at speed at most 1
+//! Motion model: robots are disks of radius `r` (their centres keep `max(clearance, r)` from
+//! obstacles: the collision model of a fleet problem is built at that clearance) moving along their polylines at speed at most 1
 //! cell per time unit (a straight cell move takes 1, a diagonal sqrt 2), or waiting; a robot
 //! that has finished stays parked at its last position. Two modes:
 //!
@@ -13,7 +15,7 @@
 //!   tour from its start and back (or open, ending at its last goal), planned in space-time.
 //!
 //! Then PEM that keeps every arrival time (see [`enhance`]). Every plan is meant to pass the
-//! independent checker `verify_fleet`; robots that cannot be planned stay at their starts and
+//! independent checker `verify::fleet`; robots that cannot be planned stay at their starts and
 //! are reported.
 
 pub mod enhance;

@@ -3,7 +3,7 @@
 //! A reserved robot is a disk moving along a piecewise-linear timed polyline and parked at its
 //! last point forever after. A per-cell index lists, for every cell, the time intervals during
 //! which some reserved robot is near it, so a test looks only at robots that can be close.
-//! (The independent checker in `verify_fleet` shares none of this.)
+//! (The independent checker in `verify::fleet` shares none of this.)
 
 use crate::cell::Point;
 use crate::map::grid::OccupancyGrid;
