@@ -49,5 +49,8 @@ def test_the_checker_refuses_disks_that_touch_walls():
 
 def test_a_goal_a_disk_cannot_reach_is_refused():
     grid = _room()
-    with pytest.raises(InvalidGoalError, match=r"goal 0 at \(1, 1\) is closer than the clearance 2.0"):
+    with pytest.raises(InvalidGoalError, match=r"goal 0 at \(1, 1\) is closer than the robot radius 2.0") as exc:
         multigoal.plan(grid, [(1, 1), (12, 12)], robots=2, robot_radius=2.0)
+    assert exc.value.reason == "too_close" and exc.value.index == 0
+    with pytest.raises(multigoal.InvalidPointError, match=r"start point \(1, 12\) is closer than the robot radius"):
+        multigoal.plan(grid, [(4, 4), (12, 12)], starts=[(1, 12), (12, 3)], robot_radius=2.0)

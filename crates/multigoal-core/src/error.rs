@@ -20,6 +20,12 @@ pub enum PointProblem {
         /// The clearance in cells.
         clearance: f64,
     },
+    /// The cell is free at the clearance but closer than a fleet robot's radius to an obstacle
+    /// square or the map border: the robot, a disk, does not fit there.
+    TooCloseForRobot {
+        /// The robot radius in cells.
+        radius: f64,
+    },
     /// The same cell was given earlier.
     Duplicate {
         /// Index of the earlier goal.
@@ -42,6 +48,10 @@ impl std::fmt::Display for PointProblem {
             Self::TooClose { clearance } => {
                 write!(f, "is closer than the clearance {clearance:?} to an obstacle or the map border")
             }
+            Self::TooCloseForRobot { radius } => write!(
+                f,
+                "is closer than the robot radius {radius:?} to an obstacle or the map border (a robot's centre keeps its radius from them)"
+            ),
             Self::Duplicate { first } => write!(f, "duplicates goal {first}"),
             Self::Unreachable { from } => {
                 let list: Vec<String> = from.iter().take(8).map(ToString::to_string).collect();

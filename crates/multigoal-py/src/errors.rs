@@ -66,7 +66,7 @@ fn reason(problem: &PointProblem) -> &'static str {
     match problem {
         PointProblem::OffMap { .. } => "off_map",
         PointProblem::InObstacle => "obstacle",
-        PointProblem::TooClose { .. } => "too_close",
+        PointProblem::TooClose { .. } | PointProblem::TooCloseForRobot { .. } => "too_close",
         PointProblem::Duplicate { .. } => "duplicate",
         PointProblem::Unreachable { .. } => "unreachable",
     }
@@ -143,7 +143,7 @@ pub fn to_pyerr(py: Python<'_>, err: &PlanError) -> PyErr {
 /// lets Python check its signals.
 const SIGNAL_POLL: std::time::Duration = std::time::Duration::from_millis(50);
 
-/// Runs long core work on a worker thread under a [`Termination`] with the time limit and a
+/// Runs long core work on a worker thread (of rayon's pool) under a [`Termination`] with the time limit and a
 /// cancel flag. The calling thread waits without the GIL and checks Python's signals every
 /// [`SIGNAL_POLL`]: on Ctrl-C it sets the flag, waits for the work to stop (every long loop
 /// polls the flag) and raises `KeyboardInterrupt`.
@@ -154,10 +154,11 @@ pub fn run_stoppable<T: Send>(
 ) -> PyResult<T> {
     let flag = Arc::new(AtomicBool::new(false));
     let stop = Termination::within_seconds(time_limit).with_cancel(flag.clone());
-    std::thread::scope(|scope| {
+    // a job on rayon's pool, whose threads persist: no thread is started per call
+    rayon::in_place_scope(|scope| {
         let (tx, mut rx) = std::sync::mpsc::channel();
         let stop_ref = &stop;
-        scope.spawn(move || {
+        scope.spawn(move |_| {
             let _ = tx.send(catch_unwind(AssertUnwindSafe(|| work(stop_ref))));
         });
         loop {

@@ -8,7 +8,7 @@ pub mod starts;
 use std::sync::Arc;
 
 use crate::cell::Cell;
-use crate::error::{PlanError, Result};
+use crate::error::{PlanError, PointProblem, Result};
 use crate::map::collision::CollisionModel;
 use crate::settings::{FleetSettings, TourSettings};
 use goals::{validate_goals, validate_point, MAX_GOALS};
@@ -104,11 +104,13 @@ impl FleetProblem {
             });
         }
         // a robot is a disk: its centre keeps the larger of clearance and radius from obstacles
-        let model = if radius > model.clearance() { Arc::new(disk_model(&model, radius)?) } else { model };
-        validate_goals(&model, &goals, 1)?;
+        let widened = radius > model.clearance();
+        let model = if widened { Arc::new(disk_model(&model, radius)?) } else { model };
+        let for_robot = |err| if widened { too_close_for_robot(err, radius) } else { err };
+        validate_goals(&model, &goals, 1).map_err(for_robot)?;
         let starts = match starts {
             Starts::Given(s) => {
-                validate_starts(&model, &s, &goals, radius)?;
+                validate_starts(&model, &s, &goals, radius).map_err(for_robot)?;
                 s
             }
             Starts::Random(m) => default_starts(&model, &goals, m, radius, settings.tour.seed)?,
@@ -139,6 +141,24 @@ impl FleetProblem {
     /// The settings.
     pub fn settings(&self) -> &FleetSettings {
         &self.settings
+    }
+}
+
+/// A point too close to obstacles at the robot's clearance says that the robot's radius is
+/// what does not fit (the user gave a radius, not that clearance).
+fn too_close_for_robot(err: PlanError, radius: f64) -> PlanError {
+    let widen = |problem| match problem {
+        PointProblem::TooClose { .. } => PointProblem::TooCloseForRobot { radius },
+        other => other,
+    };
+    match err {
+        PlanError::InvalidGoal { index, cell, problem } => {
+            PlanError::InvalidGoal { index, cell, problem: widen(problem) }
+        }
+        PlanError::InvalidPoint { role, cell, problem } => {
+            PlanError::InvalidPoint { role, cell, problem: widen(problem) }
+        }
+        other => other,
     }
 }
 
