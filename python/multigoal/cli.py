@@ -214,6 +214,10 @@ def _reading(source: str) -> Iterator[None]:
         raise _Failure(f"{source}: a number in it is out of range ({exc})") from None
 
 
+#: The command-line flag of each option by its API keyword (for messages about an option).
+_FLAGS = {o.keyword: o.flag for o in OPTIONS if o.flag}
+
+
 @contextmanager
 def _planning(**sources: str | None) -> Iterator[None]:
     """Errors of the planner about one input, prefixed with how the user gave it: ``sources``
@@ -228,7 +232,8 @@ def _planning(**sources: str | None) -> Iterator[None]:
         elif isinstance(exc, InvalidPointError):
             source = sources.get("starts") if exc.role == "start" else None
         else:
-            source = sources.get(exc.name)
+            # an option the call names itself, else the option's flag from the core's table
+            source = sources.get(exc.name) or _FLAGS.get(str(exc.name))
         if source is None:
             raise
         raise _Failure(f"{source}: {exc}") from exc
