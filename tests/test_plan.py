@@ -364,10 +364,11 @@ def test_goals_beyond_int64_are_a_format_error(arena):
 
 
 def test_the_schema_lists_the_cores_reasons_and_stops():
-    from multigoal.options import REASONS
+    from multigoal.options import REASONS, choices
     from multigoal.plan import Stop
     from multigoal.schema import plan1
 
     schema = plan_schema()
     assert tuple(schema["$defs"]["segment"]["properties"]["reason"]["enum"]) == REASONS == plan1._REASONS
     assert tuple(schema["properties"]["stopped"]["enum"]) == tuple(s.value for s in Stop) == plan1._STOPS
+    assert tuple(schema["properties"]["settings"]["properties"]["mode"]["enum"]) == plan1._MODES == choices("mode")

@@ -24,6 +24,7 @@ import numpy as np
 
 from .exceptions import InvalidParameterError
 from .io._files import replacing
+from .options import choices
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -35,8 +36,8 @@ if TYPE_CHECKING:
 __all__ = ["animate_fleet", "draw_grid", "plot_plan", "plot_potential", "positions_at", "potential_field",
            "save_figure"]
 
-#: Potentials of :func:`potential_field` (the same names as :data:`multigoal.POTENTIALS`).
-_POTENTIALS = ("paper", "euclidean", "literal")
+#: Potentials of :func:`potential_field`: the core's choices of the ``potential`` option.
+_POTENTIALS = choices("potential")
 _MISSING = "plotting needs matplotlib: pip install multigoal[plot]"
 _TOUR_COLOUR, _PATH_COLOUR, _FAILED_COLOUR = "tab:red", "tab:blue", "grey"
 
