@@ -20,8 +20,10 @@ install: $(PY)
 demo: install
 	$(VENV)/bin/multigoal demo --out $(OUT) --animate
 
+# The criterion benches run once each in test mode: their checks of known optima must hold.
 rust-test:
 	cargo test -q -p multigoal-core
+	cargo bench -q -p multigoal-core -- --test
 
 # ruff and mypy come with the `test` extra (make install).
 lint: install
