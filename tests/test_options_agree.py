@@ -17,7 +17,7 @@ def test_the_table_is_the_cores() -> None:
     assert [o.name for o in OPTIONS] == [o["name"] for o in _core.options()]
     for o in OPTIONS:
         assert o.doc and o.group in ("order", "segment", "fleet", "run")
-        if o.kind == "choice":
+        if o.kind == "choice" and o.default is not None:  # unset: a rule the doc states
             assert o.default == o.names[0], o.name
 
 
@@ -31,10 +31,11 @@ def test_api_defaults_are_the_tables(function) -> None:
     params = inspect.signature(function).parameters
     checked = 0
     for o in OPTIONS:
-        if o.keyword in params and not o.name.startswith("ga_"):
+        # an unset default is a rule of the core (the doc says which); the API passes None then
+        if o.keyword in params and not o.name.startswith("ga_") and (o.default is not None or function is multigoal.plan):
             assert params[o.keyword].default == o.default, (function.__name__, o.keyword)
             checked += 1
-    assert checked >= 4
+    assert checked >= 3
 
 
 def test_plan_takes_every_option_of_the_table() -> None:

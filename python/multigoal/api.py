@@ -11,7 +11,8 @@ import numpy as np
 from . import _core
 from .exceptions import InvalidParameterError, MapFileNotFoundError
 from .grid import OccupancyGrid
-from .options import OPTIONS, Distance, Enhance, Fallback, Mode, Objective, Order, Planner, Potential, choices
+from .options import (OPTIONS, Distance, Enhance, Fallback, FleetMethod, Mode, Objective, Order, Planner, Potential,
+                      choices)
 from .options import default as _d
 from .plan import MapInfo, Plan, RobotPlan, SegmentStatus
 
@@ -86,29 +87,33 @@ _RECORDED = ("order", "planner", "enhance", "clearance", "potential", "potential
              "ga_generations", "ga_stall", "ga_tournament", "ga_elitism", "ga_crossover", "ga_mutation")
 
 
-def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order = _d("order"),
+def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order | None = None,
          planner: Planner = _d("planner"), enhance: Enhance = _d("enhance"), clearance: float = _d("clearance"),
          seed: int = _d("seed"), robots: int = _d("robots"), mode: Mode = _d("mode"),
          robot_radius: float | None = None, potential: Potential = _d("potential"),
          potential_weight: float = _d("potential_weight"), fallback: Fallback = _d("fallback"),
          ga: dict[str, Any] | None = None, exact_time_limit_ms: float = _d("exact_time_limit_ms"),
-         distance: Distance = _d("distance"), exact_limit: int = _d("exact_limit"),
+         distance: Distance | None = None, exact_limit: int = _d("exact_limit"),
          best_time_limit_ms: float = _d("best_time_limit_ms"), starts: Any = None,
          objective: Objective = _d("objective"), open_tours: bool = _d("open"), fleet: bool | None = None,
-         time_limit: float | None = None) -> Plan:
+         time_limit: float | None = None, fleet_method: FleetMethod = _d("fleet_method"),
+         tasks: Any = None) -> Plan:
     """Plan a shortest collision-free closed tour through ``goals``. The defaults are the
     paper's pipeline: GA ordering, Boundary Node Method, Path Enhancement Method. Every option,
     its range and its default are defined once in the core (:data:`multigoal.options.OPTIONS`).
 
     :param grid: an :class:`OccupancyGrid` or a map file.
     :param goals: ``(n, 2)`` array-like of cells ``(x, y)``, or a goal file (CSV, JSON, ``.scen``).
-    :param order: goal ordering, one of :data:`ORDERS`.
+    :param order: goal ordering, one of :data:`ORDERS` (default ``ga``, the paper's; assigned
+        fleets keep each robot's goals in the order given unless an ordering is asked for).
     :param planner: segment planner, one of :data:`PLANNERS`.
     :param enhance: path enhancement, one of :data:`ENHANCERS`.
     :param clearance: distance in cells that every point of every path keeps from obstacle
         squares and the map border (0.5: no cutting of obstacle corners).
     :param seed: seed of every random choice; equal seeds give equal plans.
-    :param distance: what the ordering minimises, one of :data:`DISTANCES`.
+    :param distance: what the ordering minimises, one of :data:`DISTANCES` (default
+        ``euclidean`` for one robot and visit-all, as in the paper; ``geodesic`` for split and
+        assigned fleets).
     :param exact_limit: most goals ``order="exact"`` accepts (time and memory grow as 2^n).
     :param best_time_limit_ms: time budget of ``order="best"``.
     :param robots: number of robots; more than one (or ``starts``) plans a fleet.
@@ -129,6 +134,13 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
     :param ga: overrides of :data:`GA_DEFAULTS`.
     :param exact_time_limit_ms: time limit of one exact (or taut) query; a segment that hits it
         fails (and goes to the fallback).
+    :param fleet_method: ``planned`` (space-time planning, the default) or ``reactive`` (the
+        paper's Section 5.2).
+    :param tasks: assigned mode (``mode="assigned"``; ``goals`` is then ``None``): each robot's
+        start and goals, as a list of ``{"start": [x, y], "goals": [[x, y], ...]}`` or a tasks
+        file (JSON of that shape under ``"robots"``, CSV ``robot,x,y`` with each robot's start
+        first, or a MovingAI ``.scen`` MAPF scenario: one robot per agent, from its start to its
+        goal, see :func:`multigoal.io.tasks.load_tasks`).
     :param time_limit: seconds the whole run may take. When it is reached the plan so far is
         returned: status ``partial`` (or ``failed``), every unplanned segment failed with reason
         ``time_limit``, and :attr:`Plan.stopped` says so. Ctrl-C stops a run the same way within
@@ -139,17 +151,25 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
     :raises InvalidParameterError: for an unknown method name or an out-of-range number.
     """
     g = _as_grid(grid)
-    pts = np.ascontiguousarray(_as_goals(goals), dtype=np.int64).reshape(-1, 2)
+    assigned = None
+    if mode == "assigned":
+        assigned, first_starts, pts = _assigned(tasks, goals, starts)
+        starts, robots = first_starts, len(first_starts)
+    elif tasks is not None:
+        raise InvalidParameterError("tasks apply to mode='assigned' only", name="tasks", value=tasks)
+    else:
+        pts = np.ascontiguousarray(_as_goals(goals), dtype=np.int64).reshape(-1, 2)
     given = _options(ga, order=order, planner=planner, enhance=enhance, clearance=clearance, seed=seed,
                      potential=potential, potential_weight=potential_weight, fallback=fallback,
                      exact_time_limit_ms=exact_time_limit_ms, distance=distance, exact_limit=exact_limit,
                      best_time_limit_ms=best_time_limit_ms, robot_radius=robot_radius, mode=mode, robots=robots,
-                     time_limit=time_limit, open=open_tours, objective=objective)
+                     time_limit=time_limit, open=open_tours, objective=objective, fleet_method=fleet_method)
     settings = _with_defaults(given, _RECORDED)
     model = g.model(settings["clearance"])
     if starts is None and settings["robots"] == 1 and not fleet:
         raw = _core.plan_tour(model, pts, settings)
-        settings.update(robot_radius=raw["robot_radius"], mode=settings["mode"], robots=1)
+        settings.update(robot_radius=raw["robot_radius"], mode=settings["mode"], robots=1, order=raw["order"],
+                        distance=raw["distance"])
         return _plan_from_core(g, pts, _recorded(settings), raw)
     try:
         first = _as_goals(starts) if starts is not None else np.zeros((0, 2), dtype=np.int64)
@@ -159,9 +179,27 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
     if starts is not None and settings["robots"] not in (1, len(first)):
         raise InvalidParameterError(f"robots={robots} but {len(first)} starts were given", name="robots", value=robots)
     settings.update(robots=len(first) or settings["robots"])
-    raw = _core.plan_fleet(model, pts, first, settings["robots"], settings)
-    settings.update(robot_radius=raw["robot_radius"], starts=raw["starts"].tolist())
+    raw = _core.plan_fleet(model, pts, first, settings["robots"], settings, assigned)
+    settings.update(robot_radius=raw["robot_radius"], starts=raw["starts"].tolist(), order=raw["order"],
+                    distance=raw["distance"])
     return _plan_from_core(g, pts, _recorded(settings, fleet=True), raw)
+
+
+def _assigned(tasks: Any, goals: Any, starts: Any) -> tuple[list[list[int]], Any, np.ndarray]:
+    """Assigned mode: per robot the indices of its goals, the starts, and all goals together."""
+    from .io.tasks import as_tasks
+
+    if goals is not None or starts is not None:
+        raise InvalidParameterError("mode='assigned' takes tasks (each robot's start and goals), not goals or starts",
+                                    name="tasks", value=tasks)
+    robots = as_tasks(tasks)
+    routes, all_goals, k = [], [], 0
+    for robot in robots:
+        routes.append(list(range(k, k + len(robot.goals))))
+        all_goals.extend(robot.goals)
+        k += len(robot.goals)
+    pts = np.asarray(all_goals, dtype=np.int64).reshape(-1, 2)
+    return routes, np.asarray([r.start for r in robots], dtype=np.int64).reshape(-1, 2), pts
 
 
 def _recorded(settings: dict[str, Any], fleet: bool = False) -> dict[str, Any]:
@@ -169,7 +207,7 @@ def _recorded(settings: dict[str, Any], fleet: bool = False) -> dict[str, Any]:
     fleet options for fleets, and the time limit when one was given."""
     keys = [*_RECORDED, "robot_radius", "mode", "robots"]
     if fleet:
-        keys += ["objective", "open", "starts"]
+        keys += ["objective", "open", "starts", "fleet_method"]
     if "time_limit" in settings:
         keys.append("time_limit")
     return {k: settings[k] for k in keys if k in settings}
@@ -246,7 +284,7 @@ def find_path(grid: OccupancyGrid | str | PathLike[str], start: Any, goal: Any, 
                       initial_path=raw["initial_path"], optimal_length=raw["optimal_length"], reason=raw["reason"])
 
 
-def order_goals(points: Any, *, order: Order = _d("order"), seed: int = _d("seed"), ga: dict[str, Any] | None = None,
+def order_goals(points: Any, *, order: Order = "ga", seed: int = _d("seed"), ga: dict[str, Any] | None = None,
                 exact_limit: int = _d("exact_limit"), best_time_limit_ms: float = _d("best_time_limit_ms"),
                 time_limit: float | None = None) -> list[int]:
     """The visiting order of ``points`` ((n, 2) array-like, any real coordinates) as a closed

@@ -14,7 +14,7 @@ from typing import Any, Literal
 from . import _core
 
 __all__ = ["OPTIONS", "Option", "choices", "default", "option", "Order", "Distance", "Planner", "Enhance",
-           "Potential", "Fallback", "Mode", "Objective", "REASONS"]
+           "Potential", "Fallback", "Mode", "Objective", "FleetMethod", "REASONS"]
 
 Order = Literal["ga", "nearest", "given", "exact", "best"]
 Distance = Literal["euclidean", "geodesic"]
@@ -22,12 +22,14 @@ Planner = Literal["bnm", "astar", "theta", "exact"]
 Enhance = Literal["pem", "taut", "none"]
 Potential = Literal["paper", "euclidean", "literal"]
 Fallback = Literal["astar", "theta", "none"]
-Mode = Literal["visit-all", "split"]
+Mode = Literal["visit-all", "split", "assigned"]
+FleetMethod = Literal["planned", "reactive"]
 Objective = Literal["makespan", "sum"]
 
 #: The ``Literal`` alias of each choice option (checked against the core by the tests).
 LITERALS: dict[str, Any] = {"order": Order, "distance": Distance, "planner": Planner, "enhance": Enhance,
-                            "potential": Potential, "fallback": Fallback, "mode": Mode, "objective": Objective}
+                            "potential": Potential, "fallback": Fallback, "mode": Mode, "objective": Objective,
+                            "fleet_method": FleetMethod}
 
 
 @dataclass(frozen=True)

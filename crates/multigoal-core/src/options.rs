@@ -162,6 +162,19 @@ choice_enum!(
         VisitAll = "visit-all": "every robot visits every goal (the paper)",
         /// Every goal is visited by one robot.
         Split = "split": "the goals are shared out, each visited by one robot",
+        /// Each robot has its own goals (a tasks file, or the agents of a MAPF scenario).
+        Assigned = "assigned": "each robot visits its own goals (--tasks FILE or --scen FILE)",
+    }
+);
+
+choice_enum!(
+    /// How the robots of a fleet avoid each other.
+    FleetMethod, "fleet_method", {
+        /// Prioritised space-time planning with a complete fallback for groups in conflict.
+        Planned = "planned": "space-time planning: every robot's timed path planned ahead, conflict-free",
+        /// The paper's Section 5.2: each robot steps with its BNM, other robots' disks blocking
+        /// boundary nodes at the same time step.
+        Reactive = "reactive": "the paper's Section 5.2: robots step with the BNM and turn aside from each other",
     }
 );
 
@@ -309,8 +322,8 @@ pub const OPTIONS: &[OptionSpec] = &[
     spec("seed", "seed", "--seed", Kind::Int { min: 0, max: u64::MAX }, D::Int(0), Group::Run, "seed of every random choice; equal seeds give equal plans"),
     spec("clearance", "clearance", "--clearance", float(0.0, false, MAX_DISTANCE), D::Float(0.5), Group::Run, "cells every path keeps from obstacle squares and the map border (0.5: no corner cutting)"),
     spec("time_limit", "time_limit", "--time-limit", float(0.0, true, 1e9), D::Unset, Group::Run, "seconds the whole run may take; when reached it returns what it has: the best order so far, unplanned segments failed with reason time_limit (default: no limit)"),
-    spec("order", "order", "--order", Kind::Choice(Order::CHOICES), D::Text("ga"), Group::Order, "goal ordering"),
-    spec("distance", "distance", "--distance", Kind::Choice(Distance::CHOICES), D::Text("euclidean"), Group::Order, "what the ordering minimises"),
+    spec("order", "order", "--order", Kind::Choice(Order::CHOICES), D::Unset, Group::Order, "goal ordering (default: ga, the paper's; assigned fleets keep each robot's goals in the order given)"),
+    spec("distance", "distance", "--distance", Kind::Choice(Distance::CHOICES), D::Unset, Group::Order, "what the ordering minimises (default: euclidean for one robot and visit-all, as in the paper; geodesic for split and assigned fleets, whose allocation must see the walls)"),
     spec("exact_limit", "exact_limit", "--exact-limit", Kind::Int { min: 0, max: MAX_EXACT_LIMIT as u64 }, D::Int(DEFAULT_EXACT_LIMIT as u64), Group::Order, "most goals order exact accepts (time and memory grow as 2^n)"),
     spec("best_time_limit_ms", "best_time_limit_ms", "--best-time-ms", float(0.0, true, MAX_TIME_MS), D::Float(1000.0), Group::Order, "time budget of order best, in ms"),
     spec("ga_population", "population", "", Kind::Int { min: 2, max: 100_000 }, D::Int(60), Group::Order, "GA: individuals per generation"),
@@ -328,8 +341,9 @@ pub const OPTIONS: &[OptionSpec] = &[
     spec("exact_time_limit_ms", "exact_time_limit_ms", "--exact-time-ms", float(0.0, true, MAX_TIME_MS), D::Float(5000.0), Group::Segment, "time limit of one exact or taut query, in ms (a segment that hits it goes to the fallback)"),
     spec("robots", "robots", "--robots", Kind::Int { min: 1, max: MAX_ROBOTS }, D::Int(1), Group::Fleet, "number of robots; more than one plans a fleet"),
     spec("mode", "mode", "--mode", Kind::Choice(FleetMode::CHOICES), D::Text("visit-all"), Group::Fleet, "fleets: who visits which goal"),
+    spec("fleet_method", "fleet_method", "--fleet-method", Kind::Choice(FleetMethod::CHOICES), D::Text("planned"), Group::Fleet, "fleets: how robots avoid each other"),
     spec("objective", "objective", "--objective", Kind::Choice(Objective::CHOICES), D::Text("makespan"), Group::Fleet, "split mode: what the allocation minimises"),
-    spec("open", "open_tours", "--open", Kind::Bool, D::Bool(false), Group::Fleet, "split mode: routes end at their last goal instead of returning"),
+    spec("open", "open_tours", "--open", Kind::Bool, D::Bool(false), Group::Fleet, "split and assigned modes: routes end at their last goal, where the robot stays (the MAPF convention), instead of returning"),
     spec("robot_radius", "robot_radius", "--robot-radius", float(0.0, true, MAX_DISTANCE), D::Unset, Group::Fleet, "robot radius in cells (default: the clearance, 0.5 at clearance 0); robots keep twice it apart and max(clearance, radius) from obstacles"),
 ];
 
@@ -435,7 +449,6 @@ mod tests {
 
     #[test]
     fn choice_defaults_are_the_first_choice() {
-        assert_eq!(option("order").unwrap().default, D::Text(Order::default().name()));
         assert_eq!(option("planner").unwrap().default, D::Text(Planner::default().name()));
         assert_eq!(option("enhance").unwrap().default, D::Text(Enhance::default().name()));
         assert_eq!(option("fallback").unwrap().default, D::Text(Fallback::default().name()));

@@ -3,7 +3,8 @@
 
 use crate::error::{PlanError, Result};
 use crate::options::{
-    option, Distance, Enhance, Fallback, FleetMode, Objective, Order, Planner, PotentialName, Value, OPTIONS,
+    option, Distance, Enhance, Fallback, FleetMethod, FleetMode, Objective, Order, Planner, PotentialName, Value,
+    OPTIONS,
 };
 pub use crate::options::{DEFAULT_EXACT_LIMIT, MAX_EXACT_LIMIT};
 
@@ -267,6 +268,8 @@ pub struct FleetSettings {
     pub objective: Objective,
     /// Open tours end at the last goal instead of returning to the start.
     pub open: bool,
+    /// How robots avoid each other.
+    pub method: FleetMethod,
     /// Robot radius in cells (`None`: the clearance, or [`DEFAULT_RADIUS_AT_ZERO_CLEARANCE`]).
     pub radius: Option<f64>,
     /// Ordering, segment planner (the guide paths of visit-all), enhancement, seed.
@@ -281,6 +284,7 @@ impl Default for FleetSettings {
             mode: FleetMode::VisitAll,
             objective: Objective::Makespan,
             open: false,
+            method: FleetMethod::Planned,
             radius: None,
             tour: TourSettings::default(),
             budget: FleetBudget::default(),
@@ -413,11 +417,22 @@ impl FleetSettings {
             let v = option(name).map(|o| o.check(value)).transpose()?;
             match (name.as_str(), v) {
                 ("mode", Some(v)) => settings.mode = FleetMode::parse(text(&v))?,
+                ("fleet_method", Some(v)) => settings.method = FleetMethod::parse(text(&v))?,
                 ("objective", Some(v)) => settings.objective = Objective::parse(text(&v))?,
                 ("open", Some(Value::Bool(b))) => settings.open = b,
                 ("robot_radius", Some(v)) => settings.radius = Some(float(&v)),
                 _ => {}
             }
+        }
+        // allocation must see the walls: split and assigned fleets order on geodesic distances
+        // unless told otherwise (one robot and visit-all keep the paper's straight lines)
+        let given = |option: &str| pairs.iter().any(|(name, _)| name == option);
+        if settings.mode != FleetMode::VisitAll && !given("distance") {
+            settings.tour.distance = Distance::Geodesic;
+        }
+        // an assigned robot visits its goals in the order given unless an ordering is asked for
+        if settings.mode == FleetMode::Assigned && !given("order") {
+            settings.tour.order = Order::Given;
         }
         Ok(settings)
     }

@@ -4,7 +4,7 @@
 use multigoal_core::order::{order_matrix as core_order_matrix, order_points};
 use multigoal_core::pipeline::fleet::plan_fleet_tours;
 use multigoal_core::pipeline::tour::plan_tour as core_plan_tour;
-use multigoal_core::problem::{FleetProblem, Starts, TourProblem};
+use multigoal_core::problem::{FleetProblem, RobotGoals, Starts, TourProblem};
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -28,10 +28,13 @@ pub fn plan_tour<'py>(
     let parsed = tour_settings(py, settings)?;
     // the radius a fleet of this robot would have, recorded in the plan's settings
     let radius = fleet_settings(py, settings)?.radius_at(m.clearance());
+    let (order, distance) = (parsed.order.name(), parsed.distance.name());
     let plan =
         run_stoppable(py, parsed.time_limit, move |stop| core_plan_tour(&TourProblem::new(m, cells, parsed)?, stop))?;
     let out = plan_to_dict(py, &plan)?;
     out.set_item("robot_radius", radius)?;
+    out.set_item("order", order)?;
+    out.set_item("distance", distance)?;
     Ok(out)
 }
 
@@ -70,7 +73,9 @@ pub fn order_matrix(
 
 /// Plans a fleet through `goals` from `starts` ((m, 2) int64; empty: `robots` default
 /// starts) with the settings dict (its `mode`, `objective`, `open`, `robot_radius` keys too).
+/// `assigned` (assigned mode): per robot, the indices of its own goals in `goals`.
 #[pyfunction]
+#[pyo3(signature = (model, goals, starts, robots, settings, assigned = None))]
 pub fn plan_fleet<'py>(
     py: Python<'py>,
     model: &PyCollisionModel,
@@ -78,18 +83,34 @@ pub fn plan_fleet<'py>(
     starts: PyReadonlyArray2<'_, i64>,
     robots: usize,
     settings: &Bound<'py, PyDict>,
+    assigned: Option<Vec<Vec<usize>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let m = model.inner.clone();
     let cells = array_to_cells(&goals);
     let given = array_to_cells(&starts);
     let parsed = fleet_settings(py, settings)?;
+    let (order, distance) = (parsed.tour.order.name(), parsed.tour.distance.name());
     let (plan, starts, radius) = run_stoppable(py, parsed.tour.time_limit, move |stop| {
-        let starts = if given.is_empty() { Starts::Random(robots) } else { Starts::Given(given) };
-        let problem = FleetProblem::new(m, cells, starts, parsed)?;
+        let problem = match assigned {
+            Some(routes) => {
+                let robots = given
+                    .iter()
+                    .zip(&routes)
+                    .map(|(&start, own)| RobotGoals { start, goals: own.iter().map(|&g| cells[g]).collect() })
+                    .collect();
+                FleetProblem::assigned(m, robots, parsed)?
+            }
+            None => {
+                let starts = if given.is_empty() { Starts::Random(robots) } else { Starts::Given(given) };
+                FleetProblem::new(m, cells, starts, parsed)?
+            }
+        };
         Ok((plan_fleet_tours(&problem, stop)?, problem.starts().to_vec(), problem.radius()))
     })?;
     let out = plan_to_dict(py, &plan)?;
     out.set_item("starts", crate::convert::cells_to_array(py, &starts)?)?;
     out.set_item("robot_radius", radius)?;
+    out.set_item("order", order)?;
+    out.set_item("distance", distance)?;
     Ok(out)
 }

@@ -39,7 +39,7 @@ _SEGMENT_STATUS = ("ok", "fallback", "failed")
 #: core's codes (``multigoal.options.REASONS``; a test keeps the three lists equal).
 _STOPS = ("time_limit", "cancelled")
 _REASONS = ("no_path", "bnm_stuck", "planner_time_limit", "time_limit", "cancelled", "fleet_blocked")
-_MODES = ("visit-all", "split")
+_MODES = ("visit-all", "split", "assigned")
 
 
 class _Problem(Exception):

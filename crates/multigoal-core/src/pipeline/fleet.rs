@@ -8,7 +8,7 @@ use crate::fleet::enhance::enhance_leg;
 use crate::fleet::prioritized::{flatten, plan_fleet, RobotTask, Schedule};
 use crate::fleet::reservations::{Reservations, Waypoint};
 use crate::map::collision::CollisionModel;
-use crate::options::{Enhance, FleetMode, Planner};
+use crate::options::{Enhance, FleetMode, Order, Planner};
 use crate::order::allocate::{allocate, AllocateSettings};
 use crate::order::{distance_matrix, order_matrix};
 use crate::pipeline::tour::ORDER_SHARE;
@@ -19,35 +19,34 @@ use crate::solution::{elapsed_ms, stop_of, PlanStatus, RobotPlan, Segment, Segme
 use crate::termination::Termination;
 
 /// The goal routes of every robot (goal indices in visiting order).
-fn routes(
-    model: &CollisionModel,
-    goals: &[Cell],
-    starts: &[Cell],
-    settings: &FleetSettings,
-    stop: &Termination,
-) -> Result<Vec<Vec<usize>>> {
+fn routes(problem: &FleetProblem, stop: &Termination) -> Result<Vec<Vec<usize>>> {
+    let (model, goals, starts, settings) = (problem.model(), problem.goals(), problem.starts(), problem.settings());
     let (m, n) = (starts.len(), goals.len());
     let nodes: Vec<Cell> = starts.iter().chain(goals).copied().collect();
     let d = distance_matrix(model, &nodes, settings.tour.distance, stop);
+    let d = &d;
+    // robot r's tour over its start and `own` goals, ordered like a single tour from the start
+    let tour_of = &|r: usize, own: &[usize]| -> Result<Vec<usize>> {
+        if own.len() < 2 || settings.tour.order == Order::Given {
+            return Ok(own.to_vec());
+        }
+        let idx: Vec<usize> = std::iter::once(r).chain(own.iter().map(|&g| m + g)).collect();
+        let sub: Vec<f64> = idx.iter().flat_map(|&a| idx.iter().map(move |&b| d[a * (m + n) + b])).collect();
+        // each robot's ordering gets an equal part of what is left for ordering
+        let tour = order_matrix(
+            &sub,
+            own.len() + 1,
+            &TourSettings { seed: settings.tour.seed.wrapping_add(r as u64), ..settings.tour },
+            &stop.share(1.0 / (m - r) as f64),
+        )?;
+        Ok(tour[1..].iter().map(|&k| own[k - 1]).collect())
+    };
     match settings.mode {
-        FleetMode::VisitAll => (0..m)
-            .map(|r| {
-                let idx: Vec<usize> = std::iter::once(r).chain(m..m + n).collect();
-                let sub: Vec<f64> = idx
-                    .iter()
-                    .flat_map(|&a| idx.iter().map(move |&b| (a, b)))
-                    .map(|(a, b)| d[a * (m + n) + b])
-                    .collect();
-                // each robot's ordering gets an equal part of what is left for ordering
-                let tour = order_matrix(
-                    &sub,
-                    n + 1,
-                    &TourSettings { seed: settings.tour.seed.wrapping_add(r as u64), ..settings.tour },
-                    &stop.share(1.0 / (m - r) as f64),
-                )?;
-                Ok(tour[1..].iter().map(|&k| k - 1).collect())
-            })
-            .collect(),
+        FleetMode::VisitAll => (0..m).map(|r| tour_of(r, &(0..n).collect::<Vec<_>>())).collect(),
+        FleetMode::Assigned => {
+            let assigned = problem.assigned_routes().unwrap_or_default();
+            assigned.iter().enumerate().map(|(r, own)| tour_of(r, own)).collect()
+        }
         FleetMode::Split => {
             let alloc = AllocateSettings {
                 objective: settings.objective,
@@ -55,7 +54,7 @@ fn routes(
                 seed: settings.tour.seed,
                 ..AllocateSettings::default()
             };
-            Ok(allocate(&d, m, n, &alloc, stop)?.routes)
+            Ok(allocate(d, m, n, &alloc, stop)?.routes)
         }
     }
 }
@@ -130,7 +129,7 @@ pub fn plan_fleet_tours(problem: &FleetProblem, stop: &Termination) -> Result<To
     let (model, goals, starts, settings) = (problem.model(), problem.goals(), problem.starts(), problem.settings());
     let radius = problem.radius();
     let t_order = Instant::now();
-    let routes = routes(model, goals, starts, settings, &stop.share(ORDER_SHARE))?;
+    let routes = routes(problem, &stop.share(ORDER_SHARE))?;
     let order_ms = elapsed_ms(t_order);
     let t_paths = Instant::now();
     let mut planners = SegmentPlanners::new(model);

@@ -10,6 +10,7 @@ use std::sync::Arc;
 use crate::cell::Cell;
 use crate::error::{PlanError, PointProblem, Result};
 use crate::map::collision::CollisionModel;
+use crate::options::FleetMode;
 use crate::settings::{FleetSettings, TourSettings};
 use goals::{validate_goals, validate_point, MAX_GOALS};
 use starts::{default_starts, validate_starts};
@@ -59,7 +60,7 @@ pub enum Starts {
 }
 
 /// A fleet: valid goals, valid and spaced starts, and the collision model of a robot disk,
-/// at clearance `max(clearance, robot radius)`.
+/// at clearance `max(clearance, robot radius)`. In assigned mode, each robot's own goals.
 #[derive(Debug, Clone)]
 pub struct FleetProblem {
     model: Arc<CollisionModel>,
@@ -67,6 +68,16 @@ pub struct FleetProblem {
     starts: Vec<Cell>,
     radius: f64,
     settings: FleetSettings,
+    assigned: Option<Vec<Vec<usize>>>,
+}
+
+/// One robot of an assigned fleet: where it starts and the goals it must visit.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RobotGoals {
+    /// Its start cell.
+    pub start: Cell,
+    /// Its goals, in the order given.
+    pub goals: Vec<Cell>,
 }
 
 impl FleetProblem {
@@ -78,7 +89,14 @@ impl FleetProblem {
     pub fn new(model: Arc<CollisionModel>, goals: Vec<Cell>, starts: Starts, settings: FleetSettings) -> Result<Self> {
         settings.tour.validate()?;
         let radius = settings.radius_at(model.clearance());
-        if settings.open && settings.mode == crate::options::FleetMode::VisitAll {
+        if settings.mode == FleetMode::Assigned && !matches!(starts, Starts::Given(_)) {
+            return Err(PlanError::InvalidParameter {
+                name: "mode",
+                message: "assigned mode needs each robot's start and goals (a tasks file or a MAPF scenario)"
+                    .to_string(),
+            });
+        }
+        if settings.open && settings.mode == FleetMode::VisitAll {
             return Err(PlanError::InvalidParameter {
                 name: "open",
                 message:
@@ -115,7 +133,32 @@ impl FleetProblem {
             }
             Starts::Random(m) => default_starts(&model, &goals, m, radius, settings.tour.seed)?,
         };
-        Ok(Self { model, goals, starts, radius, settings })
+        Ok(Self { model, goals, starts, radius, settings, assigned: None })
+    }
+
+    /// An assigned fleet: every robot with its start and its own goals (mode `assigned`). The
+    /// goals of all robots are checked together (distinct, free for the robot disk, mutually
+    /// reachable), the starts as given starts are.
+    ///
+    /// # Errors
+    /// As [`FleetProblem::new`]; a goal's index in errors counts through the robots in order.
+    pub fn assigned(model: Arc<CollisionModel>, robots: Vec<RobotGoals>, settings: FleetSettings) -> Result<Self> {
+        let mut routes = Vec::with_capacity(robots.len());
+        let mut goals = Vec::new();
+        for r in &robots {
+            routes.push((goals.len()..goals.len() + r.goals.len()).collect());
+            goals.extend_from_slice(&r.goals);
+        }
+        let starts = robots.iter().map(|r| r.start).collect();
+        let settings = FleetSettings { mode: FleetMode::Assigned, ..settings };
+        let mut problem = Self::new(model, goals, Starts::Given(starts), settings)?;
+        problem.assigned = Some(routes);
+        Ok(problem)
+    }
+
+    /// Each robot's goals (indices into [`FleetProblem::goals`]) in assigned mode.
+    pub fn assigned_routes(&self) -> Option<&[Vec<usize>]> {
+        self.assigned.as_deref()
     }
 
     /// The collision model of the robots' centres (clearance `max(clearance, radius)`).
