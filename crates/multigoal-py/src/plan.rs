@@ -93,12 +93,12 @@ pub fn plan_fleet<'py>(
     let (plan, starts, radius) = run_stoppable(py, parsed.tour.time_limit, move |stop| {
         let problem = match assigned {
             Some(routes) => {
-                let robots = given
+                let robots: Vec<RobotGoals> = given
                     .iter()
                     .zip(&routes)
                     .map(|(&start, own)| RobotGoals { start, goals: own.iter().map(|&g| cells[g]).collect() })
                     .collect();
-                FleetProblem::assigned(m, robots, parsed)?
+                FleetProblem::assigned(m, &robots, parsed)?
             }
             None => {
                 let starts = if given.is_empty() { Starts::Random(robots) } else { Starts::Given(given) };

@@ -142,10 +142,10 @@ impl FleetProblem {
     ///
     /// # Errors
     /// As [`FleetProblem::new`]; a goal's index in errors counts through the robots in order.
-    pub fn assigned(model: Arc<CollisionModel>, robots: Vec<RobotGoals>, settings: FleetSettings) -> Result<Self> {
+    pub fn assigned(model: Arc<CollisionModel>, robots: &[RobotGoals], settings: FleetSettings) -> Result<Self> {
         let mut routes = Vec::with_capacity(robots.len());
         let mut goals = Vec::new();
-        for r in &robots {
+        for r in robots {
             routes.push((goals.len()..goals.len() + r.goals.len()).collect());
             goals.extend_from_slice(&r.goals);
         }
