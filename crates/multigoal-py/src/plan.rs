@@ -91,19 +91,20 @@ pub fn plan_fleet<'py>(
     let parsed = fleet_settings(py, settings)?;
     let (order, distance) = (parsed.tour.order.name(), parsed.tour.distance.name());
     let (plan, starts, radius) = run_stoppable(py, parsed.tour.time_limit, move |stop| {
-        let problem = match assigned {
-            Some(routes) => {
-                let robots: Vec<RobotGoals> = given
-                    .iter()
-                    .zip(&routes)
-                    .map(|(&start, own)| RobotGoals { start, goals: own.iter().map(|&g| cells[g]).collect() })
-                    .collect();
-                FleetProblem::assigned(m, &robots, parsed)?
-            }
-            None => {
-                let starts = if given.is_empty() { Starts::Random(robots) } else { Starts::Given(given) };
-                FleetProblem::new(m, cells, starts, parsed)?
-            }
+        let problem = if let Some(routes) = assigned {
+            // the API builds `routes` from the same lists as `goals` and `starts`
+            let robots: Vec<RobotGoals> = given
+                .iter()
+                .zip(&routes)
+                .map(|(&start, own)| RobotGoals {
+                    start,
+                    goals: own.iter().filter_map(|&g| cells.get(g).copied()).collect(),
+                })
+                .collect();
+            FleetProblem::assigned(m, &robots, parsed)?
+        } else {
+            let starts = if given.is_empty() { Starts::Random(robots) } else { Starts::Given(given) };
+            FleetProblem::new(m, cells, starts, parsed)?
         };
         Ok((plan_fleet_tours(&problem, stop)?, problem.starts().to_vec(), problem.radius()))
     })?;
