@@ -146,7 +146,7 @@ fn check(grid: &OccupancyGrid, problem: &FleetProblem, plan: &TourPlan, what: &s
                 assert!(visited(r).iter().all(|&v| v), "{what}: robot {} misses a goal", r.id);
             }
         }
-        FleetMode::Split => {
+        FleetMode::Split | FleetMode::Assigned => {
             let mut any = vec![false; n];
             for r in &plan.robots {
                 for (g, v) in visited(r).into_iter().enumerate() {
