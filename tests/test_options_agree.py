@@ -32,7 +32,8 @@ def test_api_defaults_are_the_tables(function) -> None:
     checked = 0
     for o in OPTIONS:
         # an unset default is a rule of the core (the doc says which); the API passes None then
-        if o.keyword in params and not o.name.startswith("ga_") and (o.default is not None or function is multigoal.plan):
+        rule = o.default is None and function is not multigoal.plan
+        if o.keyword in params and not o.name.startswith("ga_") and not rule:
             assert params[o.keyword].default == o.default, (function.__name__, o.keyword)
             checked += 1
     assert checked >= 3

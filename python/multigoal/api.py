@@ -193,7 +193,9 @@ def _assigned(tasks: Any, goals: Any, starts: Any) -> tuple[list[list[int]], Any
         raise InvalidParameterError("mode='assigned' takes tasks (each robot's start and goals), not goals or starts",
                                     name="tasks", value=tasks)
     robots = as_tasks(tasks)
-    routes, all_goals, k = [], [], 0
+    routes: list[list[int]] = []
+    all_goals: list[tuple[int, int]] = []
+    k = 0
     for robot in robots:
         routes.append(list(range(k, k + len(robot.goals))))
         all_goals.extend(robot.goals)

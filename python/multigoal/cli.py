@@ -272,6 +272,21 @@ def _read_points(path: str, what: str) -> Any:
             raise MapFileNotFoundError(exc.path, what) from None
 
 
+def _read_tasks(args: argparse.Namespace) -> Any:
+    """The robots of ``--tasks`` or ``--scen`` (the first ``--agents`` of a scenario)."""
+    from .io.tasks import load_tasks
+
+    if args.starts is not None:
+        raise _Failure("--starts does not apply with --tasks or --scen (each robot's start is in the file)")
+    if args.agents is not None and args.scen is None:
+        raise _Failure("--agents applies to --scen only")
+    path = args.tasks or args.scen
+    if args.scen is not None and Path(path).suffix.lower() != ".scen":
+        raise _Failure(f"--scen {path}: expected a MovingAI .scen file")
+    with _reading(path):
+        return load_tasks(path, agents=args.agents)
+
+
 def _goals(args: argparse.Namespace, grid: Any) -> tuple[Any, str]:
     """The goals (from ``--goals``, or ``--random-goals`` drawn at the clearance with the seed)
     and how to name their source in a message."""
@@ -361,12 +376,21 @@ def cmd_plan(args: argparse.Namespace) -> int:
 
     with _output_folder(args.out) as out:
         grid = _load(args)
-        goals, source = _goals(args, grid)
-        starts = None if args.starts is None else _read_points(args.starts, "starts file")
-        with _planning(goals=source, random_goals=source, starts=args.starts, robots=f"--robots {args.robots}",
-                       open_tours="--open"):
+        options = _option_values(args, args.options)
+        if args.tasks is not None or args.scen is not None:
+            goals, starts, source = None, None, args.tasks or args.scen
+            options.update(mode="assigned", tasks=_read_tasks(args))
+            if args.stay:
+                options["open_tours"] = True
+        else:
+            if args.agents is not None or args.stay:
+                raise _Failure(f"{'--agents' if args.agents is not None else '--stay'} applies to --tasks or --scen")
+            goals, source = _goals(args, grid)
+            starts = None if args.starts is None else _read_points(args.starts, "starts file")
+        with _planning(goals=source, random_goals=source, starts=args.starts or source,
+                       robots=f"--robots {args.robots}", open_tours="--open", tasks=source):
             # every option of the core's table that has a flag, by its API keyword
-            result = make_plan(grid, goals, starts=starts, **_option_values(args, args.options))
+            result = make_plan(grid, goals, starts=starts, **options)
         written = result.to_json(out / "plan.json")
     print(f"{_summary(result)}\nwrote {written}")
     return EXIT_OK if result.status == "ok" else EXIT_PARTIAL
@@ -502,12 +526,19 @@ def _add_map(p: argparse.ArgumentParser) -> None:
     p.add_argument("--unknown-free", action="store_true", help="ROS maps: treat unknown cells as free")
 
 
-def _add_goal_source(p: argparse.ArgumentParser) -> None:
+def _add_goal_source(p: argparse.ArgumentParser, tasks: bool = False) -> None:
     src = p.add_mutually_exclusive_group(required=True)
     src.add_argument("--goals", type=_path_arg, help="goal file: CSV (x,y per line), JSON, or MovingAI .scen")
     src.add_argument("--random-goals", type=_bounded_int("random_goals", 0, MAX_COUNT), metavar="N",
                      help=f"N random free, mutually reachable goals (at least 2, at most {MAX_COUNT}), drawn "
                           "with --seed at --clearance")
+    if tasks:
+        src.add_argument("--tasks", type=_path_arg, metavar="FILE",
+                         help="assigned fleet: each robot's start and goals (JSON {\"robots\": [{\"start\": [x, y], "
+                              "\"goals\": [[x, y], ...]}]} or CSV robot,x,y with each robot's start first)")
+        src.add_argument("--scen", type=_path_arg, metavar="FILE",
+                         help="assigned fleet from a MovingAI MAPF scenario: one robot per agent, start to goal "
+                              "(with --agents N the first N)")
 
 
 def _option_type(o: Option) -> Callable[[str], Any]:
@@ -578,8 +609,13 @@ def _add_out(p: argparse.ArgumentParser, default: str) -> None:
 def _add_plan(sub: Any) -> None:
     p = sub.add_parser("plan", help="plan a closed tour through goals; writes DIR/plan.json")
     _add_map(p)
-    _add_goal_source(p)
+    _add_goal_source(p, tasks=True)
     p.add_argument("--starts", type=_path_arg, help="fleets: file of start cells (same formats as --goals)")
+    p.add_argument("--agents", type=_bounded_int("agents", 1, MAX_COUNT), metavar="N",
+                   help="with --scen: plan the first N agents (default: all)")
+    p.add_argument("--stay", action="store_true",
+                   help="with --tasks or --scen: each robot stays parked at its last goal (the MAPF convention; "
+                        "the same as --open)")
     p.set_defaults(func=cmd_plan, options=_add_options(p))
     _add_out(p, ".")
 
