@@ -69,7 +69,7 @@ def test_path_and_info(capsys):
     (["plan", ARENA, "--random-goals", "3", "--seed", "-2"], "seed must be"),
     (["plan", ARENA, "--random-goals", "1"], "need at least 2 goals, got 1"),
     (["path", ARENA, "--from", "1;1", "--to", "1,12"], "expected X,Y"),
-    (["plan", ARENA], "one of the arguments --goals --random-goals is required"),
+    (["plan", ARENA], "one of the arguments --goals --random-goals --tasks --scen is required"),
     (["check", ARENA, "nothing.json"], "plan file not found"),
 ])
 def test_user_errors_exit_2_with_one_line(capsys, argv, text):

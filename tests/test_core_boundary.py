@@ -48,7 +48,8 @@ def test_the_plan_converters_keep_every_field() -> None:
         raw = _core.echo_plan(plan.to_core_dict())
         back = Plan(map=plan.map, settings=plan.settings, goals=raw["goals"], status=raw["status"],
                     length=raw["length"], robots=[RobotPlan.from_dict(r) for r in raw["robots"]],
-                    timings_ms=plan.timings_ms, stopped=raw["stopped"])
+                    timings_ms=plan.timings_ms, stopped=raw["stopped"], unvisited_goals=raw["unvisited_goals"],
+                    handed_over=raw["handed_over"])
         assert back.to_dict() == plan.to_dict()
 
 

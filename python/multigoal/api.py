@@ -222,7 +222,8 @@ def _plan_from_core(grid: OccupancyGrid, goals: np.ndarray, settings: dict[str, 
                    origin=grid.origin)
     return Plan(map=info, settings=settings, goals=goals, status=raw["status"], length=raw["length"],
                 robots=[RobotPlan.from_dict(r) for r in raw["robots"]], timings_ms=dict(raw["timings_ms"]),
-                stopped=raw["stopped"])
+                stopped=raw["stopped"], unvisited_goals=list(raw["unvisited_goals"]),
+                handed_over=list(raw["handed_over"]))
 
 
 @dataclass(frozen=True)

@@ -355,11 +355,21 @@ def _os_message(exc: OSError) -> str:
 # Commands
 
 
+def _few(values: Sequence[int], shown: int = 12) -> str:
+    """A list of indices for a summary line, cut after ``shown`` of them."""
+    more = f", ... ({len(values)} in all)" if len(values) > shown else ""
+    return "[" + ", ".join(str(v) for v in values[:shown]) + more + "]"
+
+
 def _summary(plan: Any) -> str:
     total_ms = _fixed(plan.timings_ms.get("total", 0.0), 2)
     if len(plan.robots) > 1 or plan.settings.get("starts") is not None:
         failed_robots = sorted({r.id for r in plan.robots for s in r.segments if s.status == "failed"})
-        note = f", robots that could not be planned: {failed_robots}" if failed_robots else ""
+        note = f", robots that could not be planned: {_few(failed_robots)}" if failed_robots else ""
+        if plan.handed_over:
+            note += f", goals handed over from robots {_few(plan.handed_over)}"
+        if plan.unvisited_goals:
+            note += f", goals no robot visits: {_few(plan.unvisited_goals)}"
         return (f"{len(plan.robots)} robots, {len(plan.goals)} goals, mode {plan.settings['mode']}: status "
                 f"{plan.status}, makespan {_fixed(plan.makespan, 3)}, sum of lengths {_fixed(plan.length, 3)} cells, "
                 f"{plan.count('failed')} failed segments{note}, {total_ms} ms")

@@ -203,6 +203,10 @@ class Plan:
     timings_ms: dict[str, float] = field(default_factory=dict)
     #: why the run stopped early (a time limit), if it did; the plan is then partial or failed
     stopped: Stop | None = None
+    #: goals no robot visits (indices into ``goals``); a plan with any is ``partial``
+    unvisited_goals: list[int] = field(default_factory=list)
+    #: split fleets: robots that could not be planned with their goals, which went to the others
+    handed_over: list[int] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         self.status = PlanStatus(self.status)
@@ -238,6 +242,10 @@ class Plan:
                "timings_ms": {k: float(v) for k, v in self.timings_ms.items()}}
         if self.stopped is not None:
             out["stopped"] = str(self.stopped)
+        if self.unvisited_goals:
+            out["unvisited_goals"] = [int(g) for g in self.unvisited_goals]
+        if self.handed_over:
+            out["handed_over"] = [int(r) for r in self.handed_over]
         return out
 
     def to_core_dict(self) -> dict[str, Any]:
@@ -255,7 +263,8 @@ class Plan:
                    "trajectory": None if r.trajectory is None else _array(r.trajectory, 3)} for r in self.robots]
         return {"goals": np.ascontiguousarray(self.goals, dtype=np.int64).reshape(-1, 2), "robots": robots,
                 "length": float(self.length), "status": str(self.status),
-                "stopped": None if self.stopped is None else str(self.stopped)}
+                "stopped": None if self.stopped is None else str(self.stopped),
+                "unvisited_goals": list(self.unvisited_goals), "handed_over": list(self.handed_over)}
 
     def to_json(self, path: str | PathLike[str]) -> Path:
         """Write the plan file; creates missing folders. The file is written to a temporary file
@@ -283,7 +292,9 @@ class Plan:
             raise PlanFormatError(f"goals must be cells: a coordinate is beyond +-2^53 ({_MAX_CELL})", path=source)
         return cls(map=info, settings=dict(d["settings"]), goals=goals.astype(np.int64), status=d["status"],
                    length=float(d["length"]), robots=[RobotPlan.from_dict(r) for r in d["robots"]],
-                   timings_ms=dict(d["timings_ms"]), stopped=d.get("stopped"))
+                   timings_ms=dict(d["timings_ms"]), stopped=d.get("stopped"),
+                   unvisited_goals=[int(g) for g in d.get("unvisited_goals", [])],
+                   handed_over=[int(r) for r in d.get("handed_over", [])])
 
     @classmethod
     def from_json(cls, path: str | PathLike[str], *, max_bytes: int = DEFAULT_LIMITS.plan_bytes,

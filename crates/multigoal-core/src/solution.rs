@@ -233,6 +233,18 @@ pub fn stop_of<'a>(segments: impl IntoIterator<Item = &'a Segment>) -> Option<St
     })
 }
 
+/// The goals that no planned segment reaches (fleets in split and assigned mode: nobody visits
+/// them; a single tour: the segment into them failed).
+pub fn unvisited_goals(n: usize, robots: &[RobotPlan]) -> Vec<usize> {
+    let mut seen = vec![false; n];
+    for s in robots.iter().flat_map(|r| &r.segments) {
+        if let (Some(g), true) = (s.to_goal, s.status != SegmentStatus::Failed) {
+            seen[g] = true;
+        }
+    }
+    (0..n).filter(|&g| !seen[g]).collect()
+}
+
 /// A complete multi-goal plan.
 #[derive(Debug, Clone, PartialEq)]
 pub struct TourPlan {
@@ -248,4 +260,9 @@ pub struct TourPlan {
     pub timings: Timings,
     /// Why the run stopped early, if it did (the plan is then partial or failed).
     pub stopped: Option<Stop>,
+    /// Goals no robot visits (indices into `goals`); empty when every goal is visited.
+    pub unvisited: Vec<usize>,
+    /// Fleets in split mode: robots that could not be planned with their goals, which were
+    /// handed to the other robots (these robots stay at their starts).
+    pub handed_over: Vec<usize>,
 }

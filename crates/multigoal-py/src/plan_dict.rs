@@ -18,6 +18,8 @@ pub fn plan_to_dict<'py>(py: Python<'py>, plan: &TourPlan) -> PyResult<Bound<'py
     let out = PyDict::new(py);
     out.set_item("status", plan.status.name())?;
     out.set_item("stopped", plan.stopped.map(Stop::name))?;
+    out.set_item("unvisited_goals", plan.unvisited.clone())?;
+    out.set_item("handed_over", plan.handed_over.clone())?;
     out.set_item("goals", crate::convert::cells_to_array(py, &plan.goals)?)?;
     out.set_item("length", plan.length)?;
     let robots = PyList::empty(py);
@@ -187,7 +189,17 @@ pub fn plan_from_dict(plan: &Bound<'_, PyDict>) -> PyResult<TourPlan> {
         length: item(plan, "length")?,
         timings: Timings::default(),
         stopped,
+        unvisited: optional_list(plan, "unvisited_goals")?,
+        handed_over: optional_list(plan, "handed_over")?,
     })
+}
+
+/// A list of indices that a plan may leave out (empty then).
+fn optional_list(d: &Bound<'_, PyDict>, key: &str) -> PyResult<Vec<usize>> {
+    match d.get_item(key)? {
+        Some(v) if !v.is_none() => v.extract(),
+        _ => Ok(Vec::new()),
+    }
 }
 
 /// Converts a plan dict to the core's plan and back: both converters in one call, so that a

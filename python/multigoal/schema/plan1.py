@@ -194,6 +194,9 @@ def _plan(data: Any) -> None:
     _enum(doc["status"], ("status",), _PLAN_STATUS)
     if "stopped" in doc:
         _enum(doc["stopped"], ("stopped",), _STOPS)
+    for key in ("unvisited_goals", "handed_over"):
+        if key in doc:
+            _indices(doc[key], (key,))
     _number(doc, "length", (), minimum=0)
     robots = doc["robots"]
     _type(robots, ("robots",), "array")

@@ -15,16 +15,15 @@ use crate::pipeline::tour::ORDER_SHARE;
 use crate::problem::FleetProblem;
 use crate::segment::planners::SegmentPlanners;
 use crate::settings::{FleetSettings, TourSettings};
-use crate::solution::{elapsed_ms, stop_of, PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
+use crate::solution::{
+    elapsed_ms, stop_of, unvisited_goals, PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan,
+};
 use crate::termination::Termination;
 
 /// The goal routes of every robot (goal indices in visiting order).
-fn routes(problem: &FleetProblem, stop: &Termination) -> Result<Vec<Vec<usize>>> {
-    let (model, goals, starts, settings) = (problem.model(), problem.goals(), problem.starts(), problem.settings());
+fn routes(problem: &FleetProblem, d: &[f64], stop: &Termination) -> Result<Vec<Vec<usize>>> {
+    let (goals, starts, settings) = (problem.goals(), problem.starts(), problem.settings());
     let (m, n) = (starts.len(), goals.len());
-    let nodes: Vec<Cell> = starts.iter().chain(goals).copied().collect();
-    let d = distance_matrix(model, &nodes, settings.tour.distance, stop);
-    let d = &d;
     // robot r's tour over its start and `own` goals, ordered like a single tour from the start
     let tour_of = &|r: usize, own: &[usize]| -> Result<Vec<usize>> {
         if own.len() < 2 || settings.tour.order == Order::Given {
@@ -47,16 +46,107 @@ fn routes(problem: &FleetProblem, stop: &Termination) -> Result<Vec<Vec<usize>>>
             let assigned = problem.assigned_routes().unwrap_or_default();
             assigned.iter().enumerate().map(|(r, own)| tour_of(r, own)).collect()
         }
-        FleetMode::Split => {
-            let alloc = AllocateSettings {
-                objective: settings.objective,
-                open: settings.open,
-                seed: settings.tour.seed,
-                ..AllocateSettings::default()
-            };
-            Ok(allocate(d, m, n, &alloc, stop)?.routes)
-        }
+        FleetMode::Split => allocate_among(d, settings, (m, n), &(0..m).collect::<Vec<_>>(), stop),
     }
+}
+
+/// The split allocation of all goals among the robots `keep` (the others get no goals), over
+/// the (m + n) x (m + n) matrix `d` of starts then goals.
+fn allocate_among(
+    d: &[f64],
+    settings: &FleetSettings,
+    (m, n): (usize, usize),
+    keep: &[usize],
+    stop: &Termination,
+) -> Result<Vec<Vec<usize>>> {
+    let alloc = AllocateSettings {
+        objective: settings.objective,
+        open: settings.open,
+        seed: settings.tour.seed,
+        ..AllocateSettings::default()
+    };
+    let nodes: Vec<usize> = keep.iter().copied().chain(m..m + n).collect();
+    let k = nodes.len();
+    let sub: Vec<f64> = nodes.iter().flat_map(|&a| nodes.iter().map(move |&b| d[a * (m + n) + b])).collect();
+    let kept = allocate(&sub, keep.len(), n, &alloc, stop)?.routes;
+    debug_assert_eq!(k, keep.len() + n);
+    let mut out = vec![Vec::new(); m];
+    for (route, &robot) in kept.into_iter().zip(keep) {
+        out[robot] = route;
+    }
+    Ok(out)
+}
+
+/// Times a fleet on `routes`: the tasks (with guide paths in visit-all) and their schedules.
+fn time_fleet(
+    problem: &FleetProblem,
+    planners: &mut SegmentPlanners<'_>,
+    routes: &[Vec<usize>],
+    stop: &Termination,
+) -> (Vec<RobotTask>, Vec<Schedule>) {
+    let (model, goals, starts, settings) = (problem.model(), problem.goals(), problem.starts(), problem.settings());
+    let tasks: Vec<RobotTask> =
+        starts.iter().zip(routes).map(|(&s, r)| task_of(model, planners, settings, s, r, goals, stop)).collect();
+    let mut order: Vec<usize> = (0..starts.len()).collect();
+    order.sort_by_key(|&r| std::cmp::Reverse(tasks[r].targets.len()));
+    let schedules = plan_fleet(model, &tasks, order, problem.radius(), &settings.budget, stop);
+    (tasks, schedules)
+}
+
+/// A timed fleet: each robot's goal route, its task and its schedule.
+struct Timed {
+    routes: Vec<Vec<usize>>,
+    tasks: Vec<RobotTask>,
+    schedules: Vec<Schedule>,
+}
+
+impl Timed {
+    /// Goals of robots that could not be planned (they stay at their starts).
+    fn unplanned_goals(&self) -> usize {
+        (0..self.routes.len()).filter(|&r| self.schedules[r].failure.is_some()).map(|r| self.routes[r].len()).sum()
+    }
+}
+
+/// How many times the goals of robots that could not be planned are handed to the others:
+/// each round removes at least one robot, and few rounds settle what the first ones do not.
+const MAX_REALLOCATIONS: usize = 4;
+
+/// Split mode keeps every goal: the goals of robots that could not be planned are allocated
+/// among the others and the fleet is timed again, while time remains and robots are left.
+/// Returns the timed fleet kept and the robots whose goals went to others.
+fn reallocate(
+    problem: &FleetProblem,
+    planners: &mut SegmentPlanners<'_>,
+    d: &[f64],
+    first: Timed,
+    stop: &Termination,
+) -> Result<(Timed, Vec<usize>)> {
+    let (m, n) = (problem.starts().len(), problem.goals().len());
+    let mut timed = first;
+    let mut handed_over: Vec<usize> = Vec::new();
+    for _ in 0..MAX_REALLOCATIONS {
+        let failed: Vec<usize> =
+            (0..m).filter(|&r| timed.schedules[r].failure.is_some() && !timed.routes[r].is_empty()).collect();
+        if failed.is_empty() || stop.stopped() {
+            break;
+        }
+        let mut out: Vec<usize> = handed_over.iter().chain(&failed).copied().collect();
+        out.sort_unstable();
+        out.dedup();
+        let keep: Vec<usize> = (0..m).filter(|r| !out.contains(r)).collect();
+        if keep.is_empty() {
+            break;
+        }
+        let routes = allocate_among(d, problem.settings(), (m, n), &keep, stop)?;
+        let (tasks, schedules) = time_fleet(problem, planners, &routes, stop);
+        let next = Timed { routes, tasks, schedules };
+        // keep the new plan only when it leaves fewer goals unvisited
+        if next.unplanned_goals() >= timed.unplanned_goals() {
+            break;
+        }
+        (timed, handed_over) = (next, out);
+    }
+    Ok((timed, handed_over))
 }
 
 fn task_of(
@@ -129,15 +219,21 @@ pub fn plan_fleet_tours(problem: &FleetProblem, stop: &Termination) -> Result<To
     let (model, goals, starts, settings) = (problem.model(), problem.goals(), problem.starts(), problem.settings());
     let radius = problem.radius();
     let t_order = Instant::now();
-    let routes = routes(problem, &stop.share(ORDER_SHARE))?;
+    let before_timing = stop.share(ORDER_SHARE);
+    let nodes: Vec<Cell> = starts.iter().chain(goals).copied().collect();
+    let d = distance_matrix(model, &nodes, settings.tour.distance, &before_timing);
+    let routes = routes(problem, &d, &before_timing)?;
     let order_ms = elapsed_ms(t_order);
     let t_paths = Instant::now();
     let mut planners = SegmentPlanners::new(model);
-    let tasks: Vec<RobotTask> =
-        starts.iter().zip(&routes).map(|(&s, r)| task_of(model, &mut planners, settings, s, r, goals, stop)).collect();
-    let mut order: Vec<usize> = (0..starts.len()).collect();
-    order.sort_by_key(|&r| std::cmp::Reverse(tasks[r].targets.len()));
-    let schedules = plan_fleet(model, &tasks, order, radius, &settings.budget, stop);
+    let (tasks, schedules) = time_fleet(problem, &mut planners, &routes, stop);
+    let timed = Timed { routes, tasks, schedules };
+    let (timed, handed_over) = if settings.mode == FleetMode::Split {
+        reallocate(problem, &mut planners, &d, timed, stop)?
+    } else {
+        (timed, Vec::new())
+    };
+    let Timed { routes, tasks, schedules } = timed;
     let paths_ms = elapsed_ms(t_paths);
     let t_enh = Instant::now();
     let enhanced = if settings.tour.enhance == Enhance::None {
@@ -153,7 +249,9 @@ pub fn plan_fleet_tours(problem: &FleetProblem, stop: &Termination) -> Result<To
     let length = total(robots.iter().map(|r| r.length));
     let timings = Timings { distances_ms: 0.0, order_ms, paths_ms, enhance_ms, total_ms: elapsed_ms(t0) };
     let stopped = stop_of(robots.iter().flat_map(|r| &r.segments));
-    Ok(TourPlan { status, goals: goals.to_vec(), robots, length, timings, stopped })
+    let unvisited = unvisited_goals(goals.len(), &robots);
+    let status = if status == PlanStatus::Ok && !unvisited.is_empty() { PlanStatus::Partial } else { status };
+    Ok(TourPlan { status, goals: goals.to_vec(), robots, length, timings, stopped, unvisited, handed_over })
 }
 
 /// Timing-preserving PEM over every robot, each against the final trajectories of the others.

@@ -8,7 +8,7 @@ use crate::order::{distance_matrix, order_matrix};
 use crate::pipeline::segment::plan_segment;
 use crate::problem::{PointQuery, TourProblem};
 use crate::segment::planners::SegmentPlanners;
-use crate::solution::{elapsed_ms, stop_of, PlanStatus, RobotPlan, Segment, Timings, TourPlan};
+use crate::solution::{elapsed_ms, stop_of, unvisited_goals, PlanStatus, RobotPlan, Segment, Timings, TourPlan};
 use crate::termination::Termination;
 
 /// The share of a time limit that goal distances and ordering may use; the segments get the
@@ -45,7 +45,9 @@ pub fn plan_tour(problem: &TourProblem, stop: &Termination) -> Result<TourPlan> 
     let robot = RobotPlan { id: 0, start: goals[order[0]].centre(), tour: order, segments, length, trajectory: None };
     timings.total_ms = elapsed_ms(t0);
     let stopped = stop_of(&robot.segments);
-    Ok(TourPlan { status, goals: goals.to_vec(), robots: vec![robot], length, timings, stopped })
+    let robots = vec![robot];
+    let unvisited = unvisited_goals(goals.len(), &robots);
+    Ok(TourPlan { status, goals: goals.to_vec(), robots, length, timings, stopped, unvisited, handed_over: vec![] })
 }
 
 /// The path of a point-to-point query (planner, fallback, enhancement), as one segment.
