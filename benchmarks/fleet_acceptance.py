@@ -129,7 +129,8 @@ def main() -> None:
     agents = AGENTS[: 2 if args.quick else 3]
     mapf = [m for name in names for kind in ("random", "even") for n in agents
             if (m := mapf_case(base, name, kind, n, args.time_limit)) is not None]
-    header = ["map", "mode", "robots", "goals", "planned and valid", "with violations", "makespan", "sum", "mean s", "max s"]
+    header = ["map", "mode", "robots", "goals", "planned and valid", "with violations", "makespan", "sum", "mean s",
+              "max s"]
     print(markdown_table(header, _summary(records, ["map", "mode", "robots", "goals"])))
     print()
     header = ["map", "scenario", "agents", "planned and valid", "with violations", "makespan", "sum of costs", "mean s",
