@@ -183,19 +183,74 @@ impl PotentialKind {
     }
 }
 
-/// Budgets of the fleet planner.
+/// Budgets of the fleet planner. The fields are floors (small maps keep the budgets they
+/// always had); the budgets of a search derive from the map (free cells of the collision
+/// model), the leg (its length) and the robots in the way, and every search also answers to
+/// the run's [`crate::termination::Termination`]: a leg search that runs out is repeated with
+/// twice the budget, up to [`FleetBudget::leg_cap`], while time remains.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FleetBudget {
-    /// Expansions of one leg search on the whole grid.
+    /// Least expansions of the first search of a leg on the whole grid.
     pub leg_expansions: usize,
-    /// Expansions of one guided leg search before the grid search takes over.
+    /// Least expansions of a guided leg search before the grid search takes over.
     pub guide_expansions: usize,
-    /// Priority orders tried.
+    /// Priority orders tried (each attempt re-plans the whole fleet; fewer when time is up).
     pub attempts: usize,
-    /// Joint searches of the fallback, in all.
+    /// Joint searches of the fallback per robot left unplanned.
     pub joint_searches: usize,
-    /// Expansions of one joint search.
+    /// Least expansions of one joint search.
     pub joint_expansions: usize,
+}
+
+/// Expansions of a first leg search per cell of the leg's octile length and per robot
+/// sharing the map: an unobstructed A* expands a band around its path; every other robot may
+/// force a detour or a wait that re-expands about as much again.
+pub const LEG_EXPANSIONS_PER_CELL: usize = 64;
+
+/// Times each free cell may be expanded by a leg search at its cap, per robot sharing the
+/// map: a cell is expanded once per safe interval, and each other robot passing it (to a goal
+/// and back) splits its time into at most two more. The cap is free cells x this x robots: a
+/// horizon of the whole map's space-time that a solvable leg needs at most.
+pub const LEG_INTERVALS_PER_ROBOT: usize = 2;
+
+/// Expansions of a guided leg search per cell of its guide: along a path a search moves
+/// forward, back or waits; eight visits per cell leave room for the waits of several robots.
+pub const GUIDE_EXPANSIONS_PER_CELL: usize = 8;
+
+/// Expansions of a joint search per free cell and per robot of the group: a joint search that
+/// resolves a local deadlock searches near the robots' routes; one that needs the whole
+/// product space is cut by this (and by the time limit).
+pub const JOINT_EXPANSIONS_PER_CELL: usize = 64;
+
+/// Most expansions of one joint search: its nodes (about 100 bytes each, with the queue) stay
+/// within a few hundred megabytes on any map.
+pub const JOINT_EXPANSIONS_CAP: usize = 2_000_000;
+
+impl FleetBudget {
+    /// The first budget of a grid search for a leg of octile length `leg` on a map of
+    /// `free` free cells shared by `robots` robots (never above [`FleetBudget::leg_cap`]).
+    pub fn leg_first(&self, free: usize, leg: f64, robots: usize) -> usize {
+        let by_leg =
+            (leg.max(1.0).ceil() as usize).saturating_mul(LEG_EXPANSIONS_PER_CELL).saturating_mul(robots.max(1));
+        by_leg.max(self.leg_expansions).min(self.leg_cap(free, robots))
+    }
+
+    /// The largest budget of a grid leg search (see [`LEG_INTERVALS_PER_ROBOT`]).
+    pub fn leg_cap(&self, free: usize, robots: usize) -> usize {
+        free.saturating_mul(LEG_INTERVALS_PER_ROBOT).saturating_mul(robots.max(1)).max(self.leg_expansions)
+    }
+
+    /// The budget of a guided leg search along a guide of `cells` cells.
+    pub fn guide(&self, cells: usize) -> usize {
+        cells.saturating_mul(GUIDE_EXPANSIONS_PER_CELL).max(self.guide_expansions)
+    }
+
+    /// The budget of a joint search for `k` robots on a map of `free` free cells.
+    pub fn joint(&self, free: usize, k: usize) -> usize {
+        free.saturating_mul(JOINT_EXPANSIONS_PER_CELL)
+            .saturating_mul(k)
+            .clamp(self.joint_expansions, JOINT_EXPANSIONS_CAP.max(self.joint_expansions))
+    }
 }
 
 impl Default for FleetBudget {

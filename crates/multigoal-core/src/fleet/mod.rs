@@ -19,6 +19,7 @@
 //! are reported.
 
 pub mod enhance;
+pub mod group;
 pub mod joint;
 pub mod prioritized;
 pub mod reservations;

@@ -1,13 +1,18 @@
 //! Prioritised planning of a fleet: robots are planned one after another in space-time, each
 //! avoiding the ones planned before it (and the unplanned ones, still standing at their
 //! starts). A robot that cannot be planned is moved to the front and the fleet is planned
-//! again; after the retry budget the best attempt is kept and its failures are reported.
+//! again (a robot with a closed tour that cannot be planned is also tried with its tour run
+//! the other way round); after the retry budget the best attempt is kept. What is still
+//! unplanned goes to the joint fallbacks: a pair search ([`plan_pair`]), then groups of up
+//! to [`MAX_GROUP`] robots in one search complete for the group ([`plan_group`]), each with
+//! the tours of its members also reversed. What remains is reported.
 
+use super::group::{plan_group, MAX_GROUP};
 use super::joint::plan_pair;
 use super::reservations::{Reservations, Waypoint};
 use super::spacetime::{plan_leg, Leg, Space, Unplanned};
 pub use super::task::{RobotTask, Schedule};
-use crate::cell::{Cell, Point};
+use crate::cell::{octile, Cell, Point};
 use crate::map::collision::CollisionModel;
 use crate::settings::FleetBudget;
 use crate::solution::Failure;
@@ -37,6 +42,10 @@ type Attempt = (Vec<Schedule>, Vec<usize>, Vec<usize>);
 struct Fleet<'a> {
     model: &'a CollisionModel,
     tasks: &'a [RobotTask],
+    /// Per robot, its task run the other way round (the same task if not reversible).
+    reversed: Vec<RobotTask>,
+    /// Free cells of the collision model: the budgets grow with them.
+    free: usize,
     radius: f64,
     budget: &'a FleetBudget,
     stop: &'a Termination,
@@ -45,20 +54,52 @@ struct Fleet<'a> {
 impl Fleet<'_> {
     /// The schedule of a robot that stays at its start, for `failure`.
     fn unplanned(failure: Failure) -> Schedule {
-        Schedule { legs: vec![], guided: vec![], failure: Some(failure) }
+        Schedule { legs: vec![], guided: vec![], failure: Some(failure), reordered: false }
+    }
+
+    /// The task of `robot`, reversed or not.
+    fn task(&self, robot: usize, reordered: bool) -> &RobotTask {
+        if reordered {
+            &self.reversed[robot]
+        } else {
+            &self.tasks[robot]
+        }
+    }
+
+    /// A grid leg search, repeated with twice the budget while it runs out below the cap of
+    /// the map and the run goes on. Returns the points, or the last budget tried.
+    fn grid_leg(&self, res: &Reservations, base: &Leg<'_>, robot: usize) -> Result<Vec<Waypoint>, (Unplanned, usize)> {
+        let robots = self.tasks.len();
+        let cap = self.budget.leg_cap(self.free, robots);
+        let mut budget = self.budget.leg_first(self.free, octile(base.from, base.to), robots);
+        loop {
+            let leg = Leg { max_expansions: budget, ..*base };
+            match plan_leg(self.model, res, &leg, Some(robot), self.stop) {
+                Ok(points) => return Ok(points),
+                Err(Unplanned::Exhausted) if budget < cap && !self.stop.stopped() => {
+                    budget = budget.saturating_mul(2).min(cap);
+                }
+                Err(why) => return Err((why, budget)),
+            }
+        }
     }
 
     /// Plans every leg of `robot` among `res`: along its guide first, else on the whole grid.
     fn plan_robot(&self, res: &Reservations, robot: usize) -> Result<Planned, Failure> {
-        let (model, task, budget) = (self.model, &self.tasks[robot], self.budget);
+        self.plan_task(res, robot, &self.tasks[robot])
+    }
+
+    /// Plans every leg of `task` (of `robot`) among `res`.
+    fn plan_task(&self, res: &Reservations, robot: usize, task: &RobotTask) -> Result<Planned, Failure> {
+        let (model, budget) = (self.model, self.budget);
         let (mut at, mut t) = (task.start, 0.0);
         let (mut legs, mut guided) = (Vec::new(), Vec::new());
         for (k, &to) in task.targets.iter().enumerate() {
             let park = k + 1 == task.targets.len();
-            let base = Leg { from: at, to, t0: t, park, space: Space::Grid, max_expansions: budget.leg_expansions };
+            let base = Leg { from: at, to, t0: t, park, space: Space::Grid, max_expansions: 0 };
             let along = match task.guides.get(k).and_then(Option::as_deref) {
                 Some(g) => {
-                    let leg = Leg { space: Space::Guide(g), max_expansions: budget.guide_expansions, ..base };
+                    let leg = Leg { space: Space::Guide(g), max_expansions: budget.guide(g.len()), ..base };
                     match plan_leg(model, res, &leg, Some(robot), self.stop) {
                         Ok(points) => Some(points),
                         Err(Unplanned::Exhausted) => None,
@@ -68,11 +109,11 @@ impl Fleet<'_> {
                 None => None,
             };
             guided.push(along.is_some());
-            let points = match along.map_or_else(|| plan_leg(model, res, &base, Some(robot), self.stop), Ok) {
+            let points = match along.map_or_else(|| self.grid_leg(res, &base, robot), Ok) {
                 Ok(points) => points,
-                Err(Unplanned::Stopped(why)) => return Err(Failure::Stopped(why)),
-                Err(Unplanned::Exhausted) => {
-                    let message = format!("robot {robot}: no conflict-free path from ({}, {}) at t = {t:.2} to ({}, {}) within {} expansions (blocked by the robots planned before it)", at.x, at.y, to.x, to.y, budget.leg_expansions);
+                Err((Unplanned::Stopped(why), _)) => return Err(Failure::Stopped(why)),
+                Err((Unplanned::Exhausted, tried)) => {
+                    let message = format!("robot {robot}: no conflict-free path from ({}, {}) at t = {t:.2} to ({}, {}) within {tried} expansions (blocked by the robots planned before it)", at.x, at.y, to.x, to.y);
                     return Err(Failure::FleetBlocked { robot, message });
                 }
             };
@@ -109,14 +150,21 @@ impl Fleet<'_> {
         let mut res = Reservations::new(self.model.grid(), self.radius);
         res.set_waiting(tasks.iter().enumerate().map(|(i, t)| (i, t.start.centre())).collect());
         let mut schedules: Vec<Schedule> =
-            tasks.iter().map(|_| Schedule { legs: vec![], guided: vec![], failure: None }).collect();
+            tasks.iter().map(|_| Schedule { legs: vec![], guided: vec![], failure: None, reordered: false }).collect();
         let mut failed = Vec::new();
         let mut in_the_way = Vec::new();
         for (k, &robot) in order.iter().enumerate() {
-            match self.plan_robot(&res, robot) {
-                Ok((legs, guided)) => {
+            let mut planned = self.plan_robot(&res, robot).map(|p| (p, false));
+            if matches!(planned, Err(Failure::FleetBlocked { .. })) && tasks[robot].reversible() {
+                // the other way round may meet the others where waiting resolves it
+                if let Ok(p) = self.plan_task(&res, robot, &self.reversed[robot]) {
+                    planned = Ok((p, true));
+                }
+            }
+            match planned {
+                Ok(((legs, guided), reordered)) => {
                     res.add(robot, flatten(tasks[robot].start, &legs));
-                    schedules[robot] = Schedule { legs, guided, failure: None };
+                    schedules[robot] = Schedule { legs, guided, failure: None, reordered };
                 }
                 Err(why) => {
                     if failed.is_empty() && !matches!(why, Failure::Stopped(_)) {
@@ -150,11 +198,47 @@ impl Fleet<'_> {
         res
     }
 
+    /// Robots that may be in the way of `f`, likeliest first: the other failed robots, then
+    /// the planned robots by how close their trajectory (or start) comes to the route `f`
+    /// would take if nobody else were there.
+    fn candidates(&self, schedules: &[Schedule], f: usize) -> Vec<usize> {
+        let tasks = self.tasks;
+        let empty = Reservations::new(self.model.grid(), self.radius);
+        let route: Vec<Point> = match self.plan_robot(&empty, f) {
+            Ok((legs, _)) => flatten(tasks[f].start, &legs).iter().map(|w| w.p).collect(),
+            Err(_) => {
+                std::iter::once(tasks[f].start).chain(tasks[f].targets.iter().copied()).map(Cell::centre).collect()
+            }
+        };
+        let near = |r: usize| -> f64 {
+            let s = &schedules[r];
+            let points: Vec<Point> = if s.failure.is_some() || s.legs.is_empty() {
+                vec![tasks[r].start.centre()]
+            } else {
+                flatten(tasks[r].start, &s.legs).iter().map(|w| w.p).collect()
+            };
+            points
+                .iter()
+                .map(|p| route.iter().map(|q| p.distance(*q)).fold(f64::INFINITY, f64::min))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let mut failed: Vec<usize> =
+            (0..schedules.len()).filter(|&r| r != f && schedules[r].failure.is_some()).collect();
+        let mut planned: Vec<(f64, usize)> =
+            (0..schedules.len()).filter(|&r| r != f && schedules[r].failure.is_none()).map(|r| (near(r), r)).collect();
+        planned.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        failed.sort_by(|&a, &b| near(a).total_cmp(&near(b)).then(a.cmp(&b)));
+        failed.extend(planned.into_iter().map(|(_, r)| r));
+        failed
+    }
+
     /// Joint planning for robots that prioritised planning left at their starts: each failed
     /// robot is planned together with another failed robot, or else with one of the
     /// [`REPAIR_NEIGHBOURS`] planned robots that start nearest to it (that one is re-planned),
-    /// against all others.
-    fn repair_pairs(&self, schedules: &mut [Schedule]) {
+    /// against all others; if no pair does, with groups of up to [`MAX_GROUP`] robots likeliest
+    /// in its way (complete for the group), trying the reversed tours of the group's members
+    /// too.
+    fn repair(&self, schedules: &mut [Schedule]) {
         let tasks = self.tasks;
         let failed = |s: &[Schedule]| (0..s.len()).filter(|&r| s[r].failure.is_some()).collect::<Vec<_>>();
         let mut searches_left = self.budget.joint_searches;
@@ -174,7 +258,7 @@ impl Fleet<'_> {
             partners.extend(planned.into_iter().take(REPAIR_NEIGHBOURS));
             for p in partners {
                 if searches_left == 0 {
-                    return;
+                    break;
                 }
                 searches_left -= 1;
                 let res = self.reservations_without(schedules, &[f, p]);
@@ -182,15 +266,52 @@ impl Fleet<'_> {
                     Ok((legs_f, legs_p)) => {
                         let n_f = legs_f.len();
                         let n_p = legs_p.len();
-                        schedules[f] = Schedule { legs: legs_f, guided: vec![false; n_f], failure: None };
-                        schedules[p] = Schedule { legs: legs_p, guided: vec![false; n_p], failure: None };
+                        schedules[f] =
+                            Schedule { legs: legs_f, guided: vec![false; n_f], failure: None, reordered: false };
+                        schedules[p] =
+                            Schedule { legs: legs_p, guided: vec![false; n_p], failure: None, reordered: false };
                         break;
                     }
                     Err(Unplanned::Exhausted) => {}
                     Err(Unplanned::Stopped(_)) => return,
                 }
             }
+            if schedules[f].failure.is_some() && !self.repair_group(schedules, f) {
+                return;
+            }
         }
+    }
+
+    /// Groups of 2 to [`MAX_GROUP`] robots: `f` and the first of its [`Fleet::candidates`],
+    /// each group with every combination of reversed tours (as given first). Returns false
+    /// when the run stopped.
+    fn repair_group(&self, schedules: &mut [Schedule], f: usize) -> bool {
+        let candidates = self.candidates(schedules, f);
+        for size in 2..=MAX_GROUP.min(candidates.len() + 1) {
+            let group: Vec<usize> = std::iter::once(f).chain(candidates[..size - 1].iter().copied()).collect();
+            let res = self.reservations_without(schedules, &group);
+            let flippable: Vec<usize> = (0..size).filter(|&i| self.tasks[group[i]].reversible()).collect();
+            let budget = self.budget.joint(self.free, size);
+            for mask in 0..1usize << flippable.len() {
+                let reordered: Vec<bool> = (0..size)
+                    .map(|i| flippable.iter().position(|&j| j == i).is_some_and(|b| mask >> b & 1 == 1))
+                    .collect();
+                let group_tasks: Vec<&RobotTask> =
+                    group.iter().zip(&reordered).map(|(&r, &rev)| self.task(r, rev)).collect();
+                match plan_group(self.model, &res, &group_tasks, budget, self.stop) {
+                    Ok(all) => {
+                        for ((&r, legs), &rev) in group.iter().zip(all).zip(&reordered) {
+                            let n = legs.len();
+                            schedules[r] = Schedule { legs, guided: vec![false; n], failure: None, reordered: rev };
+                        }
+                        return true;
+                    }
+                    Err(Unplanned::Exhausted) => {}
+                    Err(Unplanned::Stopped(_)) => return false,
+                }
+            }
+        }
+        true
     }
 }
 
@@ -207,7 +328,10 @@ pub fn plan_fleet(
     budget: &FleetBudget,
     stop: &Termination,
 ) -> Vec<Schedule> {
-    let fleet = Fleet { model, tasks, radius, budget, stop };
+    let grid = model.grid();
+    let free = (0..grid.cell_count()).filter(|&i| model.is_free_cell(grid.cell(i))).count();
+    let reversed = tasks.iter().map(RobotTask::reversed).collect();
+    let fleet = Fleet { model, tasks, reversed, free, radius, budget, stop };
     let mut order = order;
     let mut best: Option<(Vec<Schedule>, usize)> = None;
     let mut tried = Vec::new();
@@ -237,6 +361,6 @@ pub fn plan_fleet(
         order = next;
     }
     let mut schedules = best.map(|(s, _)| s).unwrap_or_default();
-    fleet.repair_pairs(&mut schedules);
+    fleet.repair(&mut schedules);
     schedules
 }

@@ -238,6 +238,12 @@ impl Reservations {
         self.is_free_ignoring(p, p, t, PARK_HORIZON, ignore)
     }
 
+    /// The time after which every reserved robot is parked (0 without any): from then on
+    /// the reservations no longer change.
+    pub fn horizon(&self) -> f64 {
+        self.trajectories.iter().filter_map(|t| t.last()).map(|w| w.t).fold(0.0, f64::max)
+    }
+
     /// Replaces a planned robot's trajectory (its old index entries stay: they only cost
     /// extra exact tests, never a missed one).
     pub fn replace(&mut self, robot: usize, trajectory: Vec<Waypoint>) {

@@ -133,11 +133,19 @@ pub fn plan_fleet_tours(problem: &FleetProblem, stop: &Termination) -> Result<To
     let order_ms = elapsed_ms(t_order);
     let t_paths = Instant::now();
     let mut planners = SegmentPlanners::new(model);
-    let tasks: Vec<RobotTask> =
+    let mut tasks: Vec<RobotTask> =
         starts.iter().zip(&routes).map(|(&s, r)| task_of(model, &mut planners, settings, s, r, goals, stop)).collect();
     let mut order: Vec<usize> = (0..starts.len()).collect();
     order.sort_by_key(|&r| std::cmp::Reverse(tasks[r].targets.len()));
     let schedules = plan_fleet(model, &tasks, order, radius, &settings.budget, stop);
+    let mut routes = routes;
+    for (r, s) in schedules.iter().enumerate() {
+        // a reordered robot runs its closed tour the other way round
+        if s.reordered {
+            tasks[r] = tasks[r].reversed();
+            routes[r].reverse();
+        }
+    }
     let paths_ms = elapsed_ms(t_paths);
     let t_enh = Instant::now();
     let enhanced = if settings.tour.enhance == Enhance::None {
