@@ -74,8 +74,11 @@ fn cells(list: &[(i64, i64)]) -> Vec<Cell> {
     list.iter().map(|&(x, y)| Cell::new(x, y)).collect()
 }
 
+/// A robot's start and its one goal.
+type Move = ((i64, i64), (i64, i64));
+
 /// Robots that each go from their start to one goal (and park there).
-fn assigned(rows: &[&str], moves: &[((i64, i64), (i64, i64))]) -> (Arc<OccupancyGrid>, FleetProblem) {
+fn assigned(rows: &[&str], moves: &[Move]) -> (Arc<OccupancyGrid>, FleetProblem) {
     let (grid, model) = model(rows);
     let robots: Vec<RobotGoals> = moves
         .iter()
@@ -238,10 +241,8 @@ fn movingai(name: &str) -> Option<Arc<OccupancyGrid>> {
 /// The 512 x 512 maze: legs thousands of cells long need more than any fixed budget.
 #[test]
 fn long_maze_legs_get_the_budget_they_need() {
-    let Some(grid) = movingai("maze512-8-0.map") else {
-        eprintln!("skipped: shared benchmark data absent");
-        return;
-    };
+    // skipped when the shared benchmark data is absent
+    let Some(grid) = movingai("maze512-8-0.map") else { return };
     let model = Arc::new(CollisionModel::new(grid.clone(), 0.5).expect("a valid clearance"));
     for (mode, robots, n, order) in [(FleetMode::Split, 2, 10, Order::Ga), (FleetMode::VisitAll, 3, 5, Order::Ga)] {
         let goals = random_goals(&model, n, 3).expect("goals");
@@ -361,15 +362,16 @@ fn dense_instance(rng: &mut Rng) -> (Arc<OccupancyGrid>, FleetProblem) {
 fn random_dense_solvable_fleets_are_planned() {
     let mut rng = Rng(20_251_215);
     let mut planned = 0;
+    let mut unplanned = Vec::new();
     for k in 0..PROPERTY_INSTANCES {
         let (grid, problem) = dense_instance(&mut rng);
         let plan = plan_fleet_tours(&problem, &Termination::within_seconds(Some(30.0))).expect("a plan");
         if valid_and_complete(&grid, &problem, &plan) {
             planned += 1;
         } else {
-            eprintln!("instance {k} not planned");
+            unplanned.push(k);
         }
     }
     let rate = planned as f64 / PROPERTY_INSTANCES as f64;
-    assert!(rate >= PROPERTY_RATE, "only {planned} of {PROPERTY_INSTANCES} planned");
+    assert!(rate >= PROPERTY_RATE, "only {planned} of {PROPERTY_INSTANCES} planned, not {unplanned:?}");
 }
