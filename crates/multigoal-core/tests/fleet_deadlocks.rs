@@ -220,7 +220,10 @@ fn an_impossible_swap_is_reported() {
     assert!(!valid_and_complete(&grid, &problem, &plan));
     let messages: Vec<&str> =
         plan.robots.iter().flat_map(|r| &r.segments).map(|s| s.message.as_str()).filter(|m| !m.is_empty()).collect();
-    assert!(messages.iter().any(|m| m.contains("robot")), "{messages:?}");
+    assert_eq!(messages.len(), 2, "{messages:?}");
+    assert!(messages[0].starts_with("robot 0") && messages[1].starts_with("robot 1"), "{messages:?}");
+    assert!(messages.iter().all(|m| m.contains("robots [0, 1]") || m.contains("robots [1, 0]")), "{messages:?}");
+    assert!(messages.iter().all(|m| m.contains("has no plan")), "{messages:?}");
 }
 
 /// A MovingAI map of the shared benchmark data (relative to the project root), if present.

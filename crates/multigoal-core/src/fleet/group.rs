@@ -1,7 +1,7 @@
 //! The complete fallback for a group of up to [`MAX_GROUP`] robots that prioritised planning
 //! cannot separate: one joint space-time A* with operator decomposition (the robots of the
 //! group choose their moves one after another within a joint step, so a step branches about 9
-//! ways instead of `9^k`). Every move lasts one step of [`STEP`] time units (a diagonal at speed
+//! ways instead of `9^k`). Every move lasts one step of sqrt 2 time units (a diagonal at speed
 //! 1; straight moves are slower), is tested against the reservations of the other robots
 //! (moving obstacles) and, continuously over the step, against the moves already chosen in the
 //! same step. A robot that has reached all its targets may still move aside, and must be back
@@ -129,8 +129,9 @@ fn apart(a0: Point, a1: Point, b0: Point, b1: Point, radius: f64) -> bool {
 /// the order of `group`.
 ///
 /// # Errors
-/// [`Unplanned::Exhausted`] when no joint plan is found within `max_expansions` (or the whole
-/// finite space was searched), [`Unplanned::Stopped`] when `stop` ends the run first.
+/// [`Unplanned::Exhausted`] when no joint plan is found within `max_expansions`,
+/// [`Unplanned::Infeasible`] when the whole finite space was searched without one,
+/// [`Unplanned::Stopped`] when `stop` ends the run first.
 ///
 /// # Panics
 /// If `group` is empty or larger than [`MAX_GROUP`].
@@ -239,7 +240,7 @@ pub fn plan_group(
             push(&mut open, &child, nodes.len() - 1);
         }
     }
-    Err(Unplanned::Exhausted)
+    Err(Unplanned::Infeasible)
 }
 
 /// The legs of every robot from the joint path (full states only): leg `j` runs while `j`

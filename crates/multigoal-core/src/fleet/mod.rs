@@ -14,6 +14,12 @@
 //! * `split`: the goals are allocated among the robots (min-makespan or min-sum), each robot's
 //!   tour from its start and back (or open, ending at its last goal), planned in space-time.
 //!
+//! Prioritised planning first ([`prioritized`]); its search budgets derive from the map and
+//! the leg and grow while the run has time ([`crate::settings::FleetBudget`]). Robots it
+//! cannot separate go to joint searches ([`joint`] for pairs, [`group`] for up to four robots,
+//! complete for the group), which may also run closed tours the other way round
+//! ([`task::Schedule::reordered`]).
+//!
 //! Then PEM that keeps every arrival time (see [`enhance`]). Every plan is meant to pass the
 //! independent checker `verify::fleet`; robots that cannot be planned stay at their starts and
 //! are reported.

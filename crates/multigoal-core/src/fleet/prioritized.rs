@@ -102,7 +102,7 @@ impl Fleet<'_> {
                     let leg = Leg { space: Space::Guide(g), max_expansions: budget.guide(g.len()), ..base };
                     match plan_leg(model, res, &leg, Some(robot), self.stop) {
                         Ok(points) => Some(points),
-                        Err(Unplanned::Exhausted) => None,
+                        Err(Unplanned::Exhausted | Unplanned::Infeasible) => None,
                         Err(Unplanned::Stopped(why)) => return Err(Failure::Stopped(why)),
                     }
                 }
@@ -112,7 +112,7 @@ impl Fleet<'_> {
             let points = match along.map_or_else(|| self.grid_leg(res, &base, robot), Ok) {
                 Ok(points) => points,
                 Err((Unplanned::Stopped(why), _)) => return Err(Failure::Stopped(why)),
-                Err((Unplanned::Exhausted, tried)) => {
+                Err((Unplanned::Exhausted | Unplanned::Infeasible, tried)) => {
                     let message = format!("robot {robot}: no conflict-free path from ({}, {}) at t = {t:.2} to ({}, {}) within {tried} expansions (blocked by the robots planned before it)", at.x, at.y, to.x, to.y);
                     return Err(Failure::FleetBlocked { robot, message });
                 }
@@ -272,7 +272,7 @@ impl Fleet<'_> {
                             Schedule { legs: legs_p, guided: vec![false; n_p], failure: None, reordered: false };
                         break;
                     }
-                    Err(Unplanned::Exhausted) => {}
+                    Err(Unplanned::Exhausted | Unplanned::Infeasible) => {}
                     Err(Unplanned::Stopped(_)) => return,
                 }
             }
@@ -287,6 +287,7 @@ impl Fleet<'_> {
     /// when the run stopped.
     fn repair_group(&self, schedules: &mut [Schedule], f: usize) -> bool {
         let candidates = self.candidates(schedules, f);
+        let mut outcome = None;
         for size in 2..=MAX_GROUP.min(candidates.len() + 1) {
             let group: Vec<usize> = std::iter::once(f).chain(candidates[..size - 1].iter().copied()).collect();
             let res = self.reservations_without(schedules, &group);
@@ -306,10 +307,24 @@ impl Fleet<'_> {
                         }
                         return true;
                     }
-                    Err(Unplanned::Exhausted) => {}
+                    Err(why @ (Unplanned::Exhausted | Unplanned::Infeasible)) => {
+                        outcome = Some((group.clone(), why, budget))
+                    }
                     Err(Unplanned::Stopped(_)) => return false,
                 }
             }
+        }
+        // say what the fallback tried, with the largest group
+        if let (Some((group, why, budget)), Some(Failure::FleetBlocked { robot, message })) =
+            (outcome, &schedules[f].failure)
+        {
+            let found = if why == Unplanned::Infeasible {
+                "has no plan (its whole space searched)".to_string()
+            } else {
+                format!("found none within {budget} expansions")
+            };
+            let message = format!("{message}; a joint search of robots {group:?} (tours either way round) {found}");
+            schedules[f].failure = Some(Failure::FleetBlocked { robot: *robot, message });
         }
         true
     }

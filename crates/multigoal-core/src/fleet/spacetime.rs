@@ -55,6 +55,9 @@ pub enum Unplanned {
     Exhausted,
     /// The run stopped the search.
     Stopped(Stop),
+    /// A joint search searched its whole (finite) space: the group has no plan with the
+    /// other robots as they are.
+    Infeasible,
 }
 
 struct Node {
