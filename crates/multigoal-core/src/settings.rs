@@ -224,7 +224,7 @@ pub const JOINT_EXPANSIONS_PER_CELL: usize = 64;
 
 /// Most expansions of one joint search: its nodes (about 100 bytes each, with the queue) stay
 /// within a few hundred megabytes on any map.
-pub const JOINT_EXPANSIONS_CAP: usize = 2_000_000;
+pub const JOINT_EXPANSIONS_CAP: usize = 1_000_000;
 
 impl FleetBudget {
     /// The first budget of a grid search for a leg of octile length `leg` on a map of

@@ -274,7 +274,7 @@ impl Rng {
 }
 
 /// Random instances drawn for the property.
-const PROPERTY_INSTANCES: usize = 100;
+const PROPERTY_INSTANCES: usize = 400;
 
 /// Share of them that must be fully planned.
 const PROPERTY_RATE: f64 = 0.99;

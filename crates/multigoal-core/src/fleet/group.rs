@@ -126,7 +126,7 @@ fn apart(a0: Point, a1: Point, b0: Point, b1: Point, radius: f64) -> bool {
 
 /// Plans the robots `group` (at most [`MAX_GROUP`], given as indices of `tasks`) together
 /// among `res` (which must hold none of them; its radius is theirs). Returns their legs in
-/// the order of `group`.
+/// the order of `group`. Adds the expansions it made to `spent`.
 ///
 /// # Errors
 /// [`Unplanned::Exhausted`] when no joint plan is found within `max_expansions`,
@@ -141,6 +141,7 @@ pub fn plan_group(
     tasks: &[&RobotTask],
     max_expansions: usize,
     stop: &Termination,
+    spent: &mut usize,
 ) -> Result<Vec<Legs>, Unplanned> {
     let n = tasks.len();
     assert!((1..=MAX_GROUP).contains(&n), "a group has 1 to {MAX_GROUP} robots");
@@ -201,6 +202,7 @@ pub fn plan_group(
             }
         }
         expansions += 1;
+        *spent += 1;
         if expansions > max_expansions {
             return Err(Unplanned::Exhausted);
         }

@@ -14,13 +14,19 @@ use super::spacetime::{plan_leg, Leg, Space, Unplanned};
 pub use super::task::{RobotTask, Schedule};
 use crate::cell::{octile, Cell, Point};
 use crate::map::collision::CollisionModel;
-use crate::settings::FleetBudget;
+use crate::settings::{FleetBudget, JOINT_EXPANSIONS_CAP};
 use crate::solution::Failure;
 use crate::termination::Termination;
 
 /// Planned robots tried as partners of a failed robot by the joint fallback: the ones that
 /// start nearest to it (the likeliest to be in its way).
 const REPAIR_NEIGHBOURS: usize = 3;
+
+/// The group fallback of one failed robot expands at most this many times
+/// [`JOINT_EXPANSIONS_CAP`] over all its groups and reversals: on a small map all of them fit
+/// (each search is far below the cap), on a large one the fallback stays bounded without a
+/// time limit.
+const GROUP_SEARCHES: usize = 4;
 
 /// One robot's whole trajectory from its legs (each leg starts where the one before ended).
 pub fn flatten(start: Cell, legs: &[Vec<Waypoint>]) -> Vec<Waypoint> {
@@ -288,18 +294,23 @@ impl Fleet<'_> {
     fn repair_group(&self, schedules: &mut [Schedule], f: usize) -> bool {
         let candidates = self.candidates(schedules, f);
         let mut outcome = None;
+        let allowance = JOINT_EXPANSIONS_CAP.saturating_mul(GROUP_SEARCHES);
+        let mut spent = 0;
         for size in 2..=MAX_GROUP.min(candidates.len() + 1) {
             let group: Vec<usize> = std::iter::once(f).chain(candidates[..size - 1].iter().copied()).collect();
             let res = self.reservations_without(schedules, &group);
             let flippable: Vec<usize> = (0..size).filter(|&i| self.tasks[group[i]].reversible()).collect();
             let budget = self.budget.joint(self.free, size);
             for mask in 0..1usize << flippable.len() {
+                if spent >= allowance {
+                    break;
+                }
                 let reordered: Vec<bool> = (0..size)
                     .map(|i| flippable.iter().position(|&j| j == i).is_some_and(|b| mask >> b & 1 == 1))
                     .collect();
                 let group_tasks: Vec<&RobotTask> =
                     group.iter().zip(&reordered).map(|(&r, &rev)| self.task(r, rev)).collect();
-                match plan_group(self.model, &res, &group_tasks, budget, self.stop) {
+                match plan_group(self.model, &res, &group_tasks, budget, self.stop, &mut spent) {
                     Ok(all) => {
                         for ((&r, legs), &rev) in group.iter().zip(all).zip(&reordered) {
                             let n = legs.len();
