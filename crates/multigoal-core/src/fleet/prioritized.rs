@@ -319,7 +319,7 @@ impl Fleet<'_> {
                         return true;
                     }
                     Err(why @ (Unplanned::Exhausted | Unplanned::Infeasible)) => {
-                        outcome = Some((group.clone(), why, budget))
+                        outcome = Some((group.clone(), why, budget));
                     }
                     Err(Unplanned::Stopped(_)) => return false,
                 }
