@@ -293,7 +293,7 @@ impl Fleet<'_> {
     /// when the run stopped.
     fn repair_group(&self, schedules: &mut [Schedule], f: usize) -> bool {
         let candidates = self.candidates(schedules, f);
-        let mut outcome = None;
+        let mut outcome: Option<(Vec<usize>, bool, usize)> = None;
         let allowance = JOINT_EXPANSIONS_CAP.saturating_mul(GROUP_SEARCHES);
         let mut spent = 0;
         for size in 2..=MAX_GROUP.min(candidates.len() + 1) {
@@ -301,8 +301,13 @@ impl Fleet<'_> {
             let res = self.reservations_without(schedules, &group);
             let flippable: Vec<usize> = (0..size).filter(|&i| self.tasks[group[i]].reversible()).collect();
             let budget = self.budget.joint(self.free, size);
+            let mut infeasible = true;
             for mask in 0..1usize << flippable.len() {
                 if spent >= allowance {
+                    // variants left untried: no claim that none exists
+                    if let Some(o) = outcome.as_mut() {
+                        o.1 = false;
+                    }
                     break;
                 }
                 let reordered: Vec<bool> = (0..size)
@@ -319,22 +324,23 @@ impl Fleet<'_> {
                         return true;
                     }
                     Err(why @ (Unplanned::Exhausted | Unplanned::Infeasible)) => {
-                        outcome = Some((group.clone(), why, budget));
+                        infeasible &= why == Unplanned::Infeasible;
+                        outcome = Some((group.clone(), infeasible, budget));
                     }
                     Err(Unplanned::Stopped(_)) => return false,
                 }
             }
         }
         // say what the fallback tried, with the largest group
-        if let (Some((group, why, budget)), Some(Failure::FleetBlocked { robot, message })) =
+        if let (Some((group, infeasible, budget)), Some(Failure::FleetBlocked { robot, message })) =
             (outcome, &schedules[f].failure)
         {
-            let found = if why == Unplanned::Infeasible {
-                "has no plan (its whole space searched)".to_string()
+            let found = if infeasible {
+                "has no plan (its whole space searched, tours either way round)".to_string()
             } else {
                 format!("found none within {budget} expansions")
             };
-            let message = format!("{message}; a joint search of robots {group:?} (tours either way round) {found}");
+            let message = format!("{message}; a joint search of robots {group:?} {found}");
             schedules[f].failure = Some(Failure::FleetBlocked { robot: *robot, message });
         }
         true
