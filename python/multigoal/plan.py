@@ -151,6 +151,9 @@ class RobotPlan:
     length: float
     segments: list[Segment]
     trajectory: np.ndarray | None = None
+    #: fleets: the tour was reversed to remove a conflict that waiting could not (``tour`` is the
+    #: order the robot runs)
+    reordered: bool = False
 
     @property
     def path(self) -> np.ndarray:
@@ -165,6 +168,8 @@ class RobotPlan:
                                "length": float(self.length), "segments": [s.to_dict() for s in self.segments]}
         if self.trajectory is not None:
             out["trajectory"] = [[float(v) for v in row] for row in self.trajectory]
+        if self.reordered:
+            out["reordered"] = True
         return out
 
     @classmethod
@@ -172,7 +177,7 @@ class RobotPlan:
         traj = d.get("trajectory")
         return cls(id=int(d["id"]), start=_pair(d["start"]), tour=[int(g) for g in d["tour"]],
                    length=float(d["length"]), segments=[Segment.from_dict(s) for s in d["segments"]],
-                   trajectory=None if traj is None else _points(traj, 3))
+                   trajectory=None if traj is None else _points(traj, 3), reordered=bool(d.get("reordered", False)))
 
 
 @dataclass
@@ -260,7 +265,8 @@ class Plan:
 
         robots = [{"id": r.id, "start": r.start, "tour": list(r.tour), "length": float(r.length),
                    "segments": [seg(s) for s in r.segments],
-                   "trajectory": None if r.trajectory is None else _array(r.trajectory, 3)} for r in self.robots]
+                   "trajectory": None if r.trajectory is None else _array(r.trajectory, 3), "reordered": r.reordered}
+                  for r in self.robots]
         return {"goals": np.ascontiguousarray(self.goals, dtype=np.int64).reshape(-1, 2), "robots": robots,
                 "length": float(self.length), "status": str(self.status),
                 "stopped": None if self.stopped is None else str(self.stopped),

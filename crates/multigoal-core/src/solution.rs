@@ -201,6 +201,9 @@ pub struct RobotPlan {
     pub length: f64,
     /// Timed positions `(t, point)`, piecewise linear, parked after the last (fleets).
     pub trajectory: Option<Vec<(f64, Point)>>,
+    /// Fleets: the robot's tour was reversed (visit-all) to remove a conflict that waiting could
+    /// not; `tour` is the order it runs.
+    pub reordered: bool,
 }
 
 /// Milliseconds since `t`.

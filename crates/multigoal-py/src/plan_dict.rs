@@ -43,6 +43,7 @@ pub fn robot_to_dict<'py>(py: Python<'py>, robot: &RobotPlan) -> PyResult<Bound<
     out.set_item("start", (robot.start.x, robot.start.y))?;
     out.set_item("tour", robot.tour.clone())?;
     out.set_item("length", robot.length)?;
+    out.set_item("reordered", robot.reordered)?;
     let segments = PyList::empty(py);
     for s in &robot.segments {
         segments.append(segment_to_dict(py, s)?)?;
@@ -139,6 +140,10 @@ fn robot_from_dict(d: &Bound<'_, PyDict>) -> PyResult<RobotPlan> {
         segments,
         length: item(d, "length")?,
         trajectory: trajectory_from_dict(d)?,
+        reordered: match d.get_item("reordered")? {
+            Some(v) if !v.is_none() => v.extract()?,
+            _ => false,
+        },
     })
 }
 

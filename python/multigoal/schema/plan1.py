@@ -251,6 +251,8 @@ def _robot(value: Any, where: _Where) -> None:
         _segment(segment, where + ("segments", i))
     if "trajectory" in r:
         _tuples(r["trajectory"], where + ("trajectory",), 3)
+    if "reordered" in r:
+        _type(r["reordered"], where + ("reordered",), "boolean")
 
 
 def _segment(value: Any, where: _Where) -> None:

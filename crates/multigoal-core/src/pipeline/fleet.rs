@@ -77,20 +77,28 @@ fn allocate_among(
     Ok(out)
 }
 
-/// Times a fleet on `routes`: the tasks (with guide paths in visit-all) and their schedules.
+/// Times a fleet on `routes`: the tasks (with guide paths in visit-all) and their schedules. A
+/// robot the planner re-ordered runs its closed tour the other way round: its task and route
+/// are reversed to match.
 fn time_fleet(
     problem: &FleetProblem,
     planners: &mut SegmentPlanners<'_>,
-    routes: &[Vec<usize>],
+    mut routes: Vec<Vec<usize>>,
     stop: &Termination,
-) -> (Vec<RobotTask>, Vec<Schedule>) {
+) -> Timed {
     let (model, goals, starts, settings) = (problem.model(), problem.goals(), problem.starts(), problem.settings());
-    let tasks: Vec<RobotTask> =
-        starts.iter().zip(routes).map(|(&s, r)| task_of(model, planners, settings, s, r, goals, stop)).collect();
+    let mut tasks: Vec<RobotTask> =
+        starts.iter().zip(&routes).map(|(&s, r)| task_of(model, planners, settings, s, r, goals, stop)).collect();
     let mut order: Vec<usize> = (0..starts.len()).collect();
     order.sort_by_key(|&r| std::cmp::Reverse(tasks[r].targets.len()));
     let schedules = plan_fleet(model, &tasks, order, problem.radius(), &settings.budget, stop);
-    (tasks, schedules)
+    for (r, s) in schedules.iter().enumerate() {
+        if s.reordered {
+            tasks[r] = tasks[r].reversed();
+            routes[r].reverse();
+        }
+    }
+    Timed { routes, tasks, schedules }
 }
 
 /// A timed fleet: each robot's goal route, its task and its schedule.
@@ -138,8 +146,7 @@ fn reallocate(
             break;
         }
         let routes = allocate_among(d, problem.settings(), (m, n), &keep, stop)?;
-        let (tasks, schedules) = time_fleet(problem, planners, &routes, stop);
-        let next = Timed { routes, tasks, schedules };
+        let next = time_fleet(problem, planners, routes, stop);
         // keep the new plan only when it leaves fewer goals unvisited
         if next.unplanned_goals() >= timed.unplanned_goals() {
             break;
@@ -226,8 +233,7 @@ pub fn plan_fleet_tours(problem: &FleetProblem, stop: &Termination) -> Result<To
     let order_ms = elapsed_ms(t_order);
     let t_paths = Instant::now();
     let mut planners = SegmentPlanners::new(model);
-    let (tasks, schedules) = time_fleet(problem, &mut planners, &routes, stop);
-    let timed = Timed { routes, tasks, schedules };
+    let timed = time_fleet(problem, &mut planners, routes, stop);
     let (timed, handed_over) = if settings.mode == FleetMode::Split {
         reallocate(problem, &mut planners, &d, timed, stop)?
     } else {
@@ -321,5 +327,13 @@ fn robot_plan(id: usize, task: &RobotTask, route: &[usize], schedule: &Schedule,
     let done: &[Vec<Waypoint>] = if schedule.failure.is_some() { &[] } else { legs };
     let trajectory = flatten(task.start, done).iter().map(|w| (w.t, w.p)).collect();
     let length = total(segments.iter().map(|s| s.length));
-    RobotPlan { id, start: task.start.centre(), tour: route.to_vec(), segments, length, trajectory: Some(trajectory) }
+    RobotPlan {
+        id,
+        start: task.start.centre(),
+        tour: route.to_vec(),
+        segments,
+        length,
+        trajectory: Some(trajectory),
+        reordered: schedule.reordered,
+    }
 }

@@ -42,7 +42,15 @@ pub fn plan_tour(problem: &TourProblem, stop: &Termination) -> Result<TourPlan> 
     }
     let length = total(segments.iter().map(|s| s.length));
     let status = PlanStatus::from_segments(&segments);
-    let robot = RobotPlan { id: 0, start: goals[order[0]].centre(), tour: order, segments, length, trajectory: None };
+    let robot = RobotPlan {
+        id: 0,
+        start: goals[order[0]].centre(),
+        tour: order,
+        segments,
+        length,
+        trajectory: None,
+        reordered: false,
+    };
     timings.total_ms = elapsed_ms(t0);
     let stopped = stop_of(&robot.segments);
     let robots = vec![robot];
