@@ -237,13 +237,14 @@ VALID_EDITS = [
     (("robots", 0, "tour"), []), (("goals",), []), (("robots", 0, "trajectory"), [[0, 1, 2], [1.5, 2, 3]]),
     (("robots", 0, "segments"), []), (("unknown_key",), [1, 2]), (("robots", 0, "id"), 7.0),
     (("stopped",), "time_limit"), (("unvisited_goals",), [0, 2]), (("handed_over",), []),
+    (("robots", 0, "reordered"), True),
     (S0 + ("reason",), "no_path"), (S0 + ("reason",), "cancelled"),
 ]
 
 #: Single faults: each breaks exactly one rule of the schema.
 INVALID_EDITS = [
     (("stopped",), "bored"), (("stopped",), None), (("unvisited_goals",), [-1]),
-    (("handed_over",), "x"), (S0 + ("reason",), "unknown"), (S0 + ("reason",), 3),
+    (("handed_over",), "x"), (("robots", 0, "reordered"), 1), (S0 + ("reason",), "unknown"), (S0 + ("reason",), 3),
     (("schema",), "multigoal/plan@2"), (("schema",), 1), (("map",), []), (("map", "width"), 0),
     (("map", "width"), 1.5), (("map", "height"), "5"), (("map", "height"), True), (("map", "resolution"), 0),
     (("map", "resolution"), -1), (("map", "resolution"), "a"), (("map", "origin"), [1, 2]),
