@@ -14,6 +14,10 @@
 //! * `split`: the goals are allocated among the robots (min-makespan or min-sum), each robot's
 //!   tour from its start and back (or open, ending at its last goal), planned in space-time.
 //!
+//! With `--fleet-method reactive` the robots are not planned in space-time but step together
+//! with their BNM and turn aside from each other, as in the paper's Section 5.2 (see
+//! [`reactive`]); the schedules have the same format.
+//!
 //! Then PEM that keeps every arrival time (see [`enhance`]). Every plan is meant to pass the
 //! independent checker `verify::fleet`; robots that cannot be planned stay at their starts and
 //! are reported.
@@ -21,6 +25,7 @@
 pub mod enhance;
 pub mod joint;
 pub mod prioritized;
+pub mod reactive;
 pub mod reservations;
 pub mod spacetime;
 pub mod task;

@@ -6,9 +6,10 @@ use crate::cell::{polyline_length, total, Cell, Point};
 use crate::error::Result;
 use crate::fleet::enhance::enhance_leg;
 use crate::fleet::prioritized::{flatten, plan_fleet, RobotTask, Schedule};
+use crate::fleet::reactive::plan_reactive;
 use crate::fleet::reservations::{Reservations, Waypoint};
 use crate::map::collision::CollisionModel;
-use crate::options::{Enhance, FleetMode, Order, Planner};
+use crate::options::{Enhance, FleetMethod, FleetMode, Order, Planner};
 use crate::order::allocate::{allocate, AllocateSettings};
 use crate::order::{distance_matrix, order_matrix};
 use crate::pipeline::tour::ORDER_SHARE;
@@ -75,7 +76,8 @@ fn task_of(
     let mut guides = Vec::with_capacity(targets.len());
     let mut at = start;
     for &to in &targets {
-        let guide = (settings.mode == FleetMode::VisitAll && at != to)
+        // the reactive method steps with the BNM itself and follows no guide
+        let guide = (settings.mode == FleetMode::VisitAll && settings.method == FleetMethod::Planned && at != to)
             .then(|| guide_path(model, planners, settings, at, to, stop))
             .flatten();
         guides.push(guide);
@@ -137,9 +139,16 @@ pub fn plan_fleet_tours(problem: &FleetProblem, stop: &Termination) -> Result<To
         starts.iter().zip(&routes).map(|(&s, r)| task_of(model, &mut planners, settings, s, r, goals, stop)).collect();
     let mut order: Vec<usize> = (0..starts.len()).collect();
     order.sort_by_key(|&r| std::cmp::Reverse(tasks[r].targets.len()));
-    let schedules = plan_fleet(model, &tasks, order, radius, &settings.budget, stop);
+    let (schedules, label) = match settings.method {
+        FleetMethod::Planned => (plan_fleet(model, &tasks, order, radius, &settings.budget, stop), "guided"),
+        FleetMethod::Reactive => {
+            (plan_reactive(model, &tasks, &order, radius, settings.tour.potential, stop), "reactive")
+        }
+    };
     let paths_ms = elapsed_ms(t_paths);
     let t_enh = Instant::now();
+    // timed PEM for both methods: it keeps every waypoint time and takes a shortcut only if it
+    // keeps clear of obstacles and of every other robot's final trajectory
     let enhanced = if settings.tour.enhance == Enhance::None {
         schedules.iter().map(|s| s.legs.clone()).collect()
     } else {
@@ -147,7 +156,7 @@ pub fn plan_fleet_tours(problem: &FleetProblem, stop: &Termination) -> Result<To
     };
     let enhance_ms = elapsed_ms(t_enh);
     let robots: Vec<RobotPlan> =
-        (0..starts.len()).map(|r| robot_plan(r, &tasks[r], &routes[r], &schedules[r], &enhanced[r])).collect();
+        (0..starts.len()).map(|r| robot_plan(r, &tasks[r], &routes[r], &schedules[r], &enhanced[r], label)).collect();
     let segments: Vec<&Segment> = robots.iter().flat_map(|r| &r.segments).collect();
     let status = PlanStatus::from_segments(segments);
     let length = total(robots.iter().map(|r| r.length));
@@ -187,7 +196,16 @@ fn spatial(points: &[Waypoint]) -> Vec<Point> {
     out
 }
 
-fn robot_plan(id: usize, task: &RobotTask, route: &[usize], schedule: &Schedule, legs: &[Vec<Waypoint>]) -> RobotPlan {
+/// `label` names the planner of a leg whose schedule says it was guided (planned: its guide
+/// was followed; reactive: every leg).
+fn robot_plan(
+    id: usize,
+    task: &RobotTask,
+    route: &[usize],
+    schedule: &Schedule,
+    legs: &[Vec<Waypoint>],
+    label: &str,
+) -> RobotPlan {
     let mut segments = Vec::with_capacity(task.targets.len());
     let mut from = task.start;
     for (k, &to) in task.targets.iter().enumerate() {
@@ -211,7 +229,7 @@ fn robot_plan(id: usize, task: &RobotTask, route: &[usize], schedule: &Schedule,
             seg.failure = Some(why.clone());
         } else {
             if schedule.guided.get(k) == Some(&true) {
-                seg.planner = "guided".to_string();
+                seg.planner = label.to_string();
             }
             seg.initial_path = Some(spatial(&schedule.legs[k]));
             seg.path = spatial(&legs[k]);
