@@ -270,6 +270,11 @@ impl Sim<'_> {
                 parked = true;
             }
         }
+        if r.state == State::Active && targets.is_empty() {
+            // nothing to do: parked where it starts
+            r.state = State::Done;
+            parked = true;
+        }
         parked
     }
 
@@ -545,6 +550,16 @@ mod tests {
         "............",
         "............",
     ];
+
+    #[test]
+    fn a_robot_without_targets_stays_parked() {
+        let m = model(&OPEN);
+        let tasks = [task((1, 3), &[(10, 3)]), task((5, 3), &[])];
+        let s = plan(&m, &tasks, &Termination::never());
+        assert!(s.iter().all(|s| s.failure.is_none()));
+        assert!(s[1].legs.is_empty());
+        assert_valid(&m, &tasks, &s);
+    }
 
     #[test]
     fn head_on_in_open_space_turns_aside() {
