@@ -80,8 +80,8 @@ struct Robot {
     /// The BNM path followed (it starts at `route[pos]`, the robot's cell).
     route: Vec<Cell>,
     pos: usize,
-    /// Route model generation the route was computed on.
-    route_generation: usize,
+    /// Whether the route is still to be followed (false: recompute it).
+    route_valid: bool,
     /// Where the route was computed from (a failed computation is not repeated there).
     route_from: Cell,
     moved_last: bool,
@@ -114,7 +114,8 @@ struct Sim<'a> {
     bnm: Bnm,
     /// The model with parked robots as obstacles (routes only; `None`: no robot parked).
     route_model: Option<CollisionModel>,
-    route_generation: usize,
+    /// Parked or frozen robots when `route_model` was built.
+    modelled: usize,
     robots: Vec<Robot>,
     time: f64,
 }
@@ -140,6 +141,25 @@ impl Sim<'_> {
         out
     }
 
+    /// Whether `cells` pass closer than `2 r` to a parked or frozen robot.
+    fn near_parked(&self, cells: &[Cell]) -> bool {
+        let min_sep = min_separation(self.radius);
+        self.robots.iter().filter(|r| r.state != State::Active).any(|r| {
+            let p = r.at.centre();
+            cells.iter().any(|c| c.centre().distance(p) < min_sep)
+        })
+    }
+
+    /// A robot has parked: the routes that pass near it are recomputed (around it).
+    fn parked_at(&mut self, at: Cell) {
+        let min_sep = min_separation(self.radius);
+        for r in self.robots.iter_mut().filter(|r| r.state == State::Active) {
+            if r.route.iter().skip(r.pos).any(|c| c.centre().distance(at.centre()) < min_sep) {
+                r.route_valid = false;
+            }
+        }
+    }
+
     /// Rebuilds the route model with every parked or frozen robot as an obstacle: the cells
     /// whose centres are closer than `2 r` to its centre.
     fn rebuild_route_model(&mut self) {
@@ -147,37 +167,44 @@ impl Sim<'_> {
         let mut blocked = grid.blocked().to_vec();
         let reach = (2.0 * self.radius).ceil() as i64;
         let min_sep = min_separation(self.radius);
-        let mut any = false;
-        for r in self.robots.iter().filter(|r| r.state != State::Active) {
-            for y in r.at.y - reach..=r.at.y + reach {
-                for x in r.at.x - reach..=r.at.x + reach {
+        let parked: Vec<Cell> = self.robots.iter().filter(|r| r.state != State::Active).map(|r| r.at).collect();
+        for &at in &parked {
+            for y in at.y - reach..=at.y + reach {
+                for x in at.x - reach..=at.x + reach {
                     let c = Cell::new(x, y);
-                    if grid.contains(x, y) && (c == r.at || c.centre().distance(r.at.centre()) < min_sep) {
+                    if grid.contains(x, y) && (c == at || c.centre().distance(at.centre()) < min_sep) {
                         blocked[grid.index(c)] = true;
-                        any = true;
                     }
                 }
             }
         }
-        self.route_model = if any {
-            OccupancyGrid::new(grid.width(), grid.height(), blocked, grid.cell_count())
-                .and_then(|g| CollisionModel::new(Arc::new(g), self.model.clearance()))
-                .ok()
-        } else {
-            None
-        };
-        self.route_generation += 1;
+        self.route_model = OccupancyGrid::new(grid.width(), grid.height(), blocked, grid.cell_count())
+            .and_then(|g| CollisionModel::new(Arc::new(g), self.model.clearance()))
+            .ok();
+        self.modelled = parked.len();
     }
 
-    /// The BNM path from `from` to `to`: around parked robots if possible, else on the map.
+    /// The BNM path from `from` to `to`, around parked robots if possible, else on the map.
+    /// The route model (the map with parked robots) is rebuilt only when a path on the map or
+    /// on an older route model passes near a robot parked since.
     fn bnm_path(&mut self, from: Cell, to: Cell) -> Option<Vec<Cell>> {
         let never = Termination::never();
-        if let Some(m) = &self.route_model {
-            let p = self.bnm.find_path(m, from, to, self.potential, &never);
-            if p.status == BnmStatus::Reached {
+        let parked = self.robots.iter().filter(|r| r.state != State::Active).count();
+        for attempt in 0..2 {
+            let model = self.route_model.as_ref().unwrap_or(self.model);
+            let p = self.bnm.find_path(model, from, to, self.potential, &never);
+            let reached = p.status == BnmStatus::Reached;
+            if attempt == 0 && self.modelled < parked && (!reached || self.near_parked(&p.cells)) {
+                self.rebuild_route_model();
+                continue;
+            }
+            if reached {
                 return Some(p.cells);
             }
+            break;
         }
+        // the route model found nothing: the map without parked robots
+        self.route_model.as_ref()?;
         let p = self.bnm.find_path(self.model, from, to, self.potential, &never);
         (p.status == BnmStatus::Reached).then_some(p.cells)
     }
@@ -186,16 +213,15 @@ impl Sim<'_> {
     fn ensure_route(&mut self, robot: usize) {
         let r = &self.robots[robot];
         let current = r.route.get(r.pos) == Some(&r.at) || (r.route.is_empty() && r.route_from == r.at);
-        if r.route_generation == self.route_generation && current {
+        if r.route_valid && current {
             return;
         }
         let (at, to) = (r.at, self.tasks[robot].targets[r.next]);
         let route = self.bnm_path(at, to).unwrap_or_default();
-        let generation = self.route_generation;
         let r = &mut self.robots[robot];
         r.route = route;
         r.pos = 0;
-        r.route_generation = generation;
+        r.route_valid = true;
         r.route_from = at;
     }
 
@@ -242,11 +268,10 @@ impl Sim<'_> {
         nodes.sort_by(|a, b| a.0.total_cmp(&b.0));
         for (_, c) in nodes {
             if let Some(route) = self.bnm_path(c, target) {
-                let generation = self.route_generation;
                 let r = &mut self.robots[robot];
                 r.route = route;
                 r.pos = 0;
-                r.route_generation = generation;
+                r.route_valid = true;
                 r.route_from = c;
                 return Some(c);
             }
@@ -264,7 +289,7 @@ impl Sim<'_> {
             r.next += 1;
             r.leg_steps = 0;
             r.route.clear();
-            r.route_generation = 0;
+            r.route_valid = false;
             if r.next == targets.len() {
                 r.state = State::Done;
                 parked = true;
@@ -281,12 +306,10 @@ impl Sim<'_> {
     /// Runs the fleet until every robot has arrived, one runs out of steps, or the run stops.
     fn run(&mut self, order: &[usize]) -> Outcome {
         let m = self.robots.len();
-        let mut parked = false;
         for r in 0..m {
-            parked |= self.arrive(r);
-        }
-        if parked || self.robots.iter().any(|r| r.state == State::Frozen) {
-            self.rebuild_route_model();
+            if self.arrive(r) {
+                self.parked_at(self.robots[r].at);
+            }
         }
         let mut step = 0usize;
         while self.robots.iter().any(|r| r.state == State::Active) {
@@ -304,7 +327,6 @@ impl Sim<'_> {
             let diagonal =
                 (0..m).any(|r| next[r].is_some_and(|c| c.x != self.robots[r].at.x && c.y != self.robots[r].at.y));
             self.time += if diagonal { std::f64::consts::SQRT_2 } else { 1.0 };
-            let mut parked = false;
             let mut out_of_steps = None;
             for &r in order {
                 let to = next[r].unwrap_or(self.robots[r].at);
@@ -324,7 +346,9 @@ impl Sim<'_> {
                 rb.at = to;
                 rb.points.push(Waypoint { t: time, p: to.centre() });
                 rb.leg_steps += 1;
-                parked |= self.arrive(r);
+                if self.arrive(r) {
+                    self.parked_at(self.robots[r].at);
+                }
                 let rb = &self.robots[r];
                 if rb.state == State::Active && rb.leg_steps > self.budget {
                     out_of_steps = Some(r);
@@ -343,9 +367,6 @@ impl Sim<'_> {
                     to.x, to.y, self.budget, rb.at.x, rb.at.y, self.time
                 );
                 return Outcome::Blocked(r, Failure::FleetBlocked { robot: r, message });
-            }
-            if parked {
-                self.rebuild_route_model();
             }
         }
         Outcome::Arrived
@@ -416,7 +437,7 @@ pub fn plan_reactive(
                 next: 0,
                 route: Vec::new(),
                 pos: 0,
-                route_generation: 0,
+                route_valid: false,
                 route_from: t.start,
                 moved_last: false,
                 waits: 0,
@@ -434,7 +455,7 @@ pub fn plan_reactive(
             budget,
             bnm: Bnm::new(model.grid().cell_count()),
             route_model: None,
-            route_generation: 1,
+            modelled: 0,
             robots,
             time: 0.0,
         };
