@@ -72,3 +72,28 @@ def test_split_mode_and_time_limit(paper_grid):
     assert plan.status == "ok"
     plan = multigoal.plan(paper_grid, goals, robots=4, mode="split", fleet_method="reactive", time_limit=1e-9)
     _assert_valid(paper_grid, plan)
+
+
+def test_random_fleets_never_conflict():
+    """Random maps, 2-6 robots, both modes, radii 0.5-0.7, some runs cut short by a time limit:
+    a reactive plan may leave robots blocked (reported), never in conflict."""
+    rng = np.random.default_rng(11)
+    tried = ok = 0
+    for k in range(200):
+        w, h = int(rng.integers(6, 20)), int(rng.integers(6, 20))
+        grid = multigoal.OccupancyGrid(rng.random((h, w)) < rng.choice([0, 0.1, 0.2]))
+        _, sizes = grid.components(0.5)
+        if not sizes or max(sizes) < 12:
+            continue
+        goals = multigoal.random_goals(grid, int(rng.integers(1, 7)), seed=k)
+        try:
+            plan = multigoal.plan(grid, goals, robots=int(rng.integers(2, 7)), mode=["visit-all", "split"][k % 2],
+                                  seed=k, open_tours=k % 4 == 1, fleet_method="reactive",
+                                  robot_radius=[None, 0.5, 0.7][k % 3], time_limit=0.002 if k % 9 == 4 else None)
+        except (multigoal.InvalidParameterError, multigoal.InvalidGoalError):
+            continue  # no room for the default starts, or a goal too near a wall for the radius
+        tried += 1
+        ok += plan.status == "ok"
+        _assert_valid(grid, plan)
+    assert tried >= 100
+    assert ok >= 0.8 * tried, f"{ok} of {tried}"
