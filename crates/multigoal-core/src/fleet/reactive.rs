@@ -598,6 +598,18 @@ mod tests {
     }
 
     #[test]
+    fn crossing_diagonals_wait_although_the_ends_are_apart() {
+        // both moves start and end 1 = 2 r apart but cross at (0.5, 0.5) half-way through
+        let m = model(&["...", "...", "..."]);
+        let tasks = [task((0, 0), &[(1, 1)]), task((1, 0), &[(0, 1)])];
+        let s = plan(&m, &tasks, &Termination::never());
+        assert!(s.iter().all(|s| s.failure.is_none()));
+        assert_valid(&m, &tasks, &s);
+        let leaves = |s: &Schedule| s.legs[0].iter().find(|w| w.p != s.legs[0][0].p).map(|w| w.t);
+        assert_ne!(leaves(&s[0]), leaves(&s[1]), "they did not move at once");
+    }
+
+    #[test]
     fn crossing_and_swapping_robots_never_collide() {
         let m = model(&OPEN);
         let tasks =
