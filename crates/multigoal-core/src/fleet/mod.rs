@@ -19,6 +19,9 @@
 //! cannot separate go to joint searches ([`joint`] for pairs, [`group`] for up to four robots,
 //! complete for the group), which may also run closed tours the other way round
 //! ([`task::Schedule::reordered`]).
+//! With `--fleet-method reactive` the robots are not planned in space-time but step together
+//! with their BNM and turn aside from each other, as in the paper's Section 5.2 (see
+//! [`reactive`]); the schedules have the same format.
 //!
 //! Then PEM that keeps every arrival time (see [`enhance`]). Every plan is meant to pass the
 //! independent checker `verify::fleet`; robots that cannot be planned stay at their starts and
@@ -28,6 +31,7 @@ pub mod enhance;
 pub mod group;
 pub mod joint;
 pub mod prioritized;
+pub mod reactive;
 pub mod reservations;
 pub mod spacetime;
 pub mod task;
