@@ -26,9 +26,11 @@
 //! waits, as the BNM does when it is stuck.
 //!
 //! A robot that does not reach its next target within [`STEPS_PER_FREE_CELL`] steps per free
-//! cell of the map (at least [`STEPS_MIN`]) fails with [`Failure::FleetBlocked`]; the fleet is
-//! then simulated again with that robot staying at its start (the convention for robots that
-//! could not be planned), until every remaining robot arrives. When the run's [`Termination`]
+//! cell of the map (at least [`STEPS_MIN`]) is blocked: the fleet is simulated again with that
+//! robot deciding first (priority inheritance), or, when that order was tried already or
+//! [`MAX_ORDERS`] orders were, with that robot staying at its start (the convention for robots
+//! that could not be planned; it fails with [`Failure::FleetBlocked`]), until every remaining
+//! robot arrives. When the run's [`Termination`]
 //! stops it, unfinished robots fail with [`Failure::Stopped`] at their starts, and finished
 //! robots whose trajectories would come near those starts are dropped as well.
 
@@ -53,6 +55,9 @@ pub const STEPS_MIN: usize = 256;
 
 /// Steps a robot waits behind robots that are moving before it turns aside.
 pub const PATIENCE: usize = 2;
+
+/// Priority orders simulated before robots that are still blocked stay at their starts.
+pub const MAX_ORDERS: usize = 8;
 
 /// Steps between polls of the run's termination.
 const POLL_STEPS: usize = 32;
@@ -426,6 +431,8 @@ pub fn plan_reactive(
     let m = tasks.len();
     let budget = step_budget(model);
     let mut failures: Vec<Option<Failure>> = vec![None; m];
+    let mut order = order.to_vec();
+    let mut tried = vec![order.clone()];
     loop {
         let robots = tasks
             .iter()
@@ -460,9 +467,18 @@ pub fn plan_reactive(
             time: 0.0,
         };
         let mut stopped = None;
-        match sim.run(order) {
+        match sim.run(&order) {
             Outcome::Blocked(r, why) => {
-                failures[r] = Some(why);
+                // first the blocked robot decides first (priority inheritance); when that order
+                // was tried already, it stays at its start
+                let mut first = vec![r];
+                first.extend(order.iter().copied().filter(|&j| j != r));
+                if tried.len() < MAX_ORDERS && !tried.contains(&first) {
+                    tried.push(first.clone());
+                    order = first;
+                } else {
+                    failures[r] = Some(why);
+                }
                 continue;
             }
             Outcome::Arrived => {}
