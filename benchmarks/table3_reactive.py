@@ -28,6 +28,10 @@ def makespan(plan) -> float:
     return max((float(r.trajectory[-1, 0]) for r in plan.robots if r.trajectory is not None), default=0.0)
 
 
+def mean(xs: list[float]) -> float:
+    return float(np.mean(xs)) if xs else float("nan")
+
+
 def run_cell(grid, goals, robots: int, method: str, runs: int) -> dict:
     times, spans, lengths, ok, invalid = [], [], [], 0, 0
     for seed in range(runs):
@@ -40,7 +44,6 @@ def run_cell(grid, goals, robots: int, method: str, runs: int) -> dict:
             ok += 1
             spans.append(makespan(plan))
             lengths.append(plan.length)
-    mean = (lambda xs: float(np.mean(xs)) if xs else float("nan"))
     return {"ok": ok, "runs": runs, "invalid": invalid, "mean_ms": mean(times), "std_ms": float(np.std(times)),
             "makespan": mean(spans), "length": mean(lengths)}
 
