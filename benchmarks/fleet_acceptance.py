@@ -74,6 +74,26 @@ def fleet_case(base: Path, name: str, mode: str, robots: int, goals: int, seed: 
     return _record(plan, grid, time.perf_counter() - t, map=name, mode=mode, robots=robots, goals=goals, seed=seed)
 
 
+def lacam(grid: multigoal.OccupancyGrid, tasks: list[Any], time_limit: float) -> dict[str, Any]:
+    """pymapf's LaCAM on the same agents, if installed: a peer on its own motion model (4-connected
+    unit steps, agents in cells), so its costs are in steps, not our continuous lengths."""
+    try:
+        import pymapf
+    except ImportError:
+        return {"lacam": "not installed"}
+    agents = [pymapf.Agent(f"a{i}", (t.start[1], t.start[0]), (t.goals[0][1], t.goals[0][0]))
+              for i, t in enumerate(tasks)]
+    t0 = time.perf_counter()
+    try:
+        solution = pymapf.solve(pymapf.MAPFProblem(pymapf.GridMap(grid.blocked), agents), "lacam",
+                                time_limit=time_limit)
+    except Exception as exc:  # a peer's failure is a row, not a crash of the benchmark
+        return {"lacam": f"error: {type(exc).__name__}", "lacam_s": time.perf_counter() - t0}
+    ok = solution is not None and solution.is_valid()
+    return {"lacam": "ok" if ok else "failed", "lacam_s": time.perf_counter() - t0,
+            "lacam_soc": solution.sum_of_costs if ok else None, "lacam_makespan": solution.makespan if ok else None}
+
+
 def mapf_case(base: Path, name: str, kind: str, agents: int, time_limit: float | None) -> dict[str, Any] | None:
     scen = _scenario(base, name, kind)
     if scen is None:
@@ -86,7 +106,8 @@ def mapf_case(base: Path, name: str, kind: str, agents: int, time_limit: float |
     except multigoal.MultigoalError as exc:
         return {"map": name, "scen": kind, "agents": agents, "refused": str(exc), "planned": False, "valid": False,
                 "seconds": time.perf_counter() - t}
-    return _record(plan, grid, time.perf_counter() - t, map=name, scen=kind, agents=agents)
+    record = _record(plan, grid, time.perf_counter() - t, map=name, scen=kind, agents=agents)
+    return {**record, **lacam(grid, tasks, time_limit or 30.0)}
 
 
 def _mean(records: list[dict[str, Any]], field: str) -> str:
@@ -134,8 +155,12 @@ def main() -> None:
     print(markdown_table(header, _summary(records, ["map", "mode", "robots", "goals"])))
     print()
     header = ["map", "scenario", "agents", "planned and valid", "with violations", "makespan", "sum of costs", "mean s",
-              "max s"]
-    print(markdown_table(header, _summary(mapf, ["map", "scen", "agents"])))
+              "max s", "LaCAM", "LaCAM s", "LaCAM makespan (steps)", "LaCAM sum of costs (steps)"]
+    rows = _summary(mapf, ["map", "scen", "agents"])
+    for row, m in zip(rows, mapf, strict=True):  # one instance per group
+        row += [m.get("lacam", "-"), f"{m['lacam_s']:.2f}" if "lacam_s" in m else "-",
+                m.get("lacam_makespan") or "-", m.get("lacam_soc") or "-"]
+    print(markdown_table(header, rows))
     if args.json:
         Path(args.json).write_text(json.dumps({"fleets": records, "mapf": mapf}, indent=1))
 
