@@ -378,3 +378,31 @@ fn random_dense_solvable_fleets_are_planned() {
     let rate = planned as f64 / PROPERTY_INSTANCES as f64;
     assert!(rate >= PROPERTY_RATE, "only {planned} of {PROPERTY_INSTANCES} planned, not {unplanned:?}");
 }
+
+/// A robot without targets (split fleets with fewer goals than robots) stays at its start in
+/// every plan, joint ones included: the others go round it.
+#[test]
+fn a_robot_without_targets_stays_put_in_a_joint_plan() {
+    let rows = ["##.#####.##", "...........", "#####.#####", "#####.#####"];
+    let (grid, model) = model(&rows);
+    let task = |s: (i64, i64), g: &[(i64, i64)]| RobotTask {
+        start: Cell::new(s.0, s.1),
+        targets: cells(g),
+        guides: vec![None; g.len()],
+    };
+    let tasks = vec![task((0, 1), &[(10, 1)]), task((5, 1), &[(0, 1)]), task((10, 1), &[(5, 1)]), task((5, 3), &[])];
+    let schedules = plan_fleet(&model, &tasks, vec![0, 1, 2, 3], 0.5, &FleetBudget::default(), &Termination::never());
+    assert!(schedules.iter().all(|s| s.failure.is_none()));
+    assert!(schedules[3].legs.is_empty());
+    let trajs: Vec<FleetTrajectory> = schedules
+        .iter()
+        .enumerate()
+        .map(|(r, sch)| {
+            let task = if sch.reordered { tasks[r].reversed() } else { tasks[r].clone() };
+            let points = flatten(task.start, &sch.legs).iter().map(|w| TimedPoint { t: w.t, p: w.p }).collect();
+            FleetTrajectory { robot: r, points }
+        })
+        .collect();
+    let report = check_fleet(&grid, 0.5, 0.5, V_MAX, &trajs, &[]);
+    assert!(report.is_valid(), "{:?} {:?}", report.problems, report.conflicts);
+}

@@ -210,7 +210,10 @@ pub fn plan_group(
         let here = s.at[w];
         let k = s.k[w] as usize;
         let p = cell(here).centre();
-        let moves = std::iter::once(here as usize).chain(model.moves_from(here as usize).map(|(j, _)| j));
+        // a robot without targets stays where it is (its schedule has no legs to move in)
+        let still = tasks[w].targets.is_empty();
+        let moves = std::iter::once(here as usize)
+            .chain(model.moves_from(here as usize).map(|(j, _)| j).filter(move |_| !still));
         for j in moves {
             let c = grid.cell(j);
             let q = c.centre();

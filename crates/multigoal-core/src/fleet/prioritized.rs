@@ -228,10 +228,11 @@ impl Fleet<'_> {
                 .map(|p| route.iter().map(|q| p.distance(*q)).fold(f64::INFINITY, f64::min))
                 .fold(f64::INFINITY, f64::min)
         };
-        let mut failed: Vec<usize> =
-            (0..schedules.len()).filter(|&r| r != f && schedules[r].failure.is_some()).collect();
+        // a robot without targets stays put in any plan: it is no partner
+        let others = || (0..schedules.len()).filter(|&r| r != f && !tasks[r].targets.is_empty());
+        let mut failed: Vec<usize> = others().filter(|&r| schedules[r].failure.is_some()).collect();
         let mut planned: Vec<(f64, usize)> =
-            (0..schedules.len()).filter(|&r| r != f && schedules[r].failure.is_none()).map(|r| (near(r), r)).collect();
+            others().filter(|&r| schedules[r].failure.is_none()).map(|r| (near(r), r)).collect();
         planned.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
         failed.sort_by(|&a, &b| near(a).total_cmp(&near(b)).then(a.cmp(&b)));
         failed.extend(planned.into_iter().map(|(_, r)| r));
