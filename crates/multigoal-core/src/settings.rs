@@ -200,6 +200,10 @@ pub struct FleetBudget {
     pub joint_searches: usize,
     /// Least expansions of one joint search.
     pub joint_expansions: usize,
+    /// Whether a closed tour may be run the other way round when that resolves a conflict:
+    /// off where the order is a promise of its own (`given`, `nearest`); a reversed tour of a
+    /// cost-based order (GA, best, exact) costs the same on symmetric distances.
+    pub reorder: bool,
 }
 
 /// Expansions of a first leg search per cell of the leg's octile length and per robot
@@ -261,6 +265,7 @@ impl Default for FleetBudget {
             attempts: 6,
             joint_searches: 4,
             joint_expansions: 20_000,
+            reorder: true,
         }
     }
 }

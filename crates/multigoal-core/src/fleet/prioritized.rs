@@ -63,6 +63,11 @@ impl Fleet<'_> {
         Schedule { legs: vec![], guided: vec![], failure: Some(failure), reordered: false }
     }
 
+    /// Whether the tour of `robot` may be run the other way round.
+    fn may_reverse(&self, robot: usize) -> bool {
+        self.budget.reorder && self.tasks[robot].reversible()
+    }
+
     /// The task of `robot`, reversed or not.
     fn task(&self, robot: usize, reordered: bool) -> &RobotTask {
         if reordered {
@@ -161,7 +166,7 @@ impl Fleet<'_> {
         let mut in_the_way = Vec::new();
         for (k, &robot) in order.iter().enumerate() {
             let mut planned = self.plan_robot(&res, robot).map(|p| (p, false));
-            if matches!(planned, Err(Failure::FleetBlocked { .. })) && tasks[robot].reversible() {
+            if matches!(planned, Err(Failure::FleetBlocked { .. })) && self.may_reverse(robot) {
                 // the other way round may meet the others where waiting resolves it
                 if let Ok(p) = self.plan_task(&res, robot, &self.reversed[robot]) {
                     planned = Ok((p, true));
@@ -300,7 +305,7 @@ impl Fleet<'_> {
         for size in 2..=MAX_GROUP.min(candidates.len() + 1) {
             let group: Vec<usize> = std::iter::once(f).chain(candidates[..size - 1].iter().copied()).collect();
             let res = self.reservations_without(schedules, &group);
-            let flippable: Vec<usize> = (0..size).filter(|&i| self.tasks[group[i]].reversible()).collect();
+            let flippable: Vec<usize> = (0..size).filter(|&i| self.may_reverse(group[i])).collect();
             let budget = self.budget.joint(self.free, size);
             let mut infeasible = true;
             for mask in 0..1usize << flippable.len() {

@@ -14,7 +14,7 @@ use crate::order::{distance_matrix, order_matrix};
 use crate::pipeline::tour::ORDER_SHARE;
 use crate::problem::FleetProblem;
 use crate::segment::planners::SegmentPlanners;
-use crate::settings::{FleetSettings, TourSettings};
+use crate::settings::{FleetBudget, FleetSettings, TourSettings};
 use crate::solution::{elapsed_ms, stop_of, PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan};
 use crate::termination::Termination;
 
@@ -137,7 +137,10 @@ pub fn plan_fleet_tours(problem: &FleetProblem, stop: &Termination) -> Result<To
         starts.iter().zip(&routes).map(|(&s, r)| task_of(model, &mut planners, settings, s, r, goals, stop)).collect();
     let mut order: Vec<usize> = (0..starts.len()).collect();
     order.sort_by_key(|&r| std::cmp::Reverse(tasks[r].targets.len()));
-    let schedules = plan_fleet(model, &tasks, order, radius, &settings.budget, stop);
+    // orders that promise a sequence of their own (given, nearest) are never reversed
+    let budget =
+        FleetBudget { reorder: !matches!(settings.tour.order, Order::Given | Order::Nearest), ..settings.budget };
+    let schedules = plan_fleet(model, &tasks, order, radius, &budget, stop);
     let mut routes = routes;
     for (r, s) in schedules.iter().enumerate() {
         // a reordered robot runs its closed tour the other way round
