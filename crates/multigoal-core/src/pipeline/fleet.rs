@@ -15,7 +15,7 @@ use crate::order::{distance_matrix, order_matrix};
 use crate::pipeline::tour::ORDER_SHARE;
 use crate::problem::FleetProblem;
 use crate::segment::planners::SegmentPlanners;
-use crate::settings::{FleetSettings, TourSettings};
+use crate::settings::{FleetBudget, FleetSettings, TourSettings};
 use crate::solution::{
     elapsed_ms, stop_of, unvisited_goals, PlanStatus, RobotPlan, Segment, SegmentStatus, Timings, TourPlan,
 };
@@ -93,7 +93,11 @@ fn time_fleet(
     let mut order: Vec<usize> = (0..starts.len()).collect();
     order.sort_by_key(|&r| std::cmp::Reverse(tasks[r].targets.len()));
     let schedules = match settings.method {
-        FleetMethod::Planned => plan_fleet(model, &tasks, order, problem.radius(), &settings.budget, stop),
+        FleetMethod::Planned => {
+            // orders that promise a sequence of their own (given, nearest) are never reversed
+            let reorder = !matches!(settings.tour.order, Order::Given | Order::Nearest);
+            plan_fleet(model, &tasks, order, problem.radius(), &FleetBudget { reorder, ..settings.budget }, stop)
+        }
         FleetMethod::Reactive => plan_reactive(model, &tasks, &order, problem.radius(), settings.tour.potential, stop),
     };
     for (r, s) in schedules.iter().enumerate() {
