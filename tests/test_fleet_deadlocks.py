@@ -28,3 +28,14 @@ def test_four_robots_rotate_round_a_ring():
                               mode="visit-all", seed=seed)
         _solved(grid, plan)
         assert all(sorted(r.tour) == [0, 1, 2, 3] for r in plan.robots)
+
+
+def test_a_reversed_tour_is_said_in_the_plan_file(tmp_path):
+    grid = _grid(RING)
+    plan = multigoal.plan(grid, [[2, 0], [4, 2], [2, 4], [0, 2]], starts=[[0, 0], [4, 0], [4, 4], [0, 4]],
+                          mode="visit-all", seed=0)
+    plan.robots[1].reordered = True
+    path = plan.to_json(tmp_path / "plan.json")
+    back = multigoal.Plan.from_json(path)
+    assert [r.reordered for r in back.robots] == [False, True, False, False]
+    assert back.to_dict()["robots"][1]["reordered"] is True and "reordered" not in back.to_dict()["robots"][0]

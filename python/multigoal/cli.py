@@ -366,6 +366,9 @@ def _summary(plan: Any) -> str:
     if len(plan.robots) > 1 or plan.settings.get("starts") is not None:
         failed_robots = sorted({r.id for r in plan.robots for s in r.segments if s.status == "failed"})
         note = f", robots that could not be planned: {_few(failed_robots)}" if failed_robots else ""
+        reversed_tours = [r.id for r in plan.robots if r.reordered]
+        if reversed_tours:
+            note += f", tours run the other way round: {_few(reversed_tours)}"
         if plan.handed_over:
             note += f", goals handed over from robots {_few(plan.handed_over)}"
         if plan.unvisited_goals:
