@@ -34,8 +34,8 @@ def test_a_reversed_tour_is_said_in_the_plan_file(tmp_path):
     grid = _grid(RING)
     plan = multigoal.plan(grid, [[2, 0], [4, 2], [2, 4], [0, 2]], starts=[[0, 0], [4, 0], [4, 4], [0, 4]],
                           mode="visit-all", seed=0)
-    plan.robots[1].reordered = True
-    path = plan.to_json(tmp_path / "plan.json")
-    back = multigoal.Plan.from_json(path)
-    assert [r.reordered for r in back.robots] == [False, True, False, False]
-    assert back.to_dict()["robots"][1]["reordered"] is True and "reordered" not in back.to_dict()["robots"][0]
+    flags = [r.reordered for r in plan.robots]
+    assert any(flags) and not all(flags)  # on this ring some robots must run their tour the other way
+    back = multigoal.Plan.from_json(plan.to_json(tmp_path / "plan.json"))
+    assert [r.reordered for r in back.robots] == flags
+    assert all(("reordered" in r) == f for r, f in zip(back.to_dict()["robots"], flags, strict=True))
