@@ -56,6 +56,8 @@ FILES = {
     "deep-plan.json": "[" * 100 + "]" * 100 + "\n",
     "bad-plan.json": '{"schema": "nope"}\n',
     "not-json.json": "nope\n",
+    "bad-tasks.csv": "0,1,11\n2,30,6\n",
+    "agents.scen": "0\tarena.map\t49\t49\t1\t11\t30\t6\t30.0\n0\tarena.map\t49\t49\t2\t12\t31\t7\t30.0\n",
 }
 
 
@@ -147,6 +149,7 @@ NAMES = {
     "`InvalidParameterError` (robots)": "--robots 5000", "`InvalidParameterError` (exact limit)": "--exact-limit",
     "`InvalidParameterError` (robot radius)": "--robot-radius",
     "`InvalidGoalError` (robot does not fit)": "near-wall.csv",
+    "`GoalFormatError` (tasks)": "bad-tasks.csv", "`InvalidParameterError` (agents)": "--agents 5",
     "`LimitExceededError`": "big.tsp", "`MapLimitError`": "long-header.map", "`GoalLimitError`": "nested.json",
     "`PlanLimitError`": "deep-plan.json", "`NonFiniteCoordinateError`": "nan.csv",
     "`PlanFormatError`": "bad-plan.json", "`PlanFormatError` (not JSON)": "not-json.json",

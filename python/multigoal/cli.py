@@ -284,7 +284,10 @@ def _read_tasks(args: argparse.Namespace) -> Any:
     if args.scen is not None and Path(path).suffix.lower() != ".scen":
         raise _Failure(f"--scen {path}: expected a MovingAI .scen file")
     with _reading(path):
-        return load_tasks(path, agents=args.agents)
+        try:
+            return load_tasks(path, agents=args.agents)
+        except InvalidParameterError as exc:
+            raise _Failure(f"--agents {args.agents}: {exc}") from exc
 
 
 def _goals(args: argparse.Namespace, grid: Any) -> tuple[Any, str]:
