@@ -28,6 +28,10 @@ const REPAIR_NEIGHBOURS: usize = 3;
 /// time limit.
 const GROUP_SEARCHES: usize = 4;
 
+/// Most priority orders tried for a large fleet (one per robot up to this many): each attempt
+/// plans every robot again, so the cap bounds the time a fleet of hundreds may take.
+const MAX_ATTEMPTS_PER_FLEET: usize = 64;
+
 /// One robot's whole trajectory from its legs (each leg starts where the one before ended).
 pub fn flatten(start: Cell, legs: &[Vec<Waypoint>]) -> Vec<Waypoint> {
     let mut out = vec![Waypoint { t: 0.0, p: start.centre() }];
@@ -373,7 +377,10 @@ pub fn plan_fleet(
     let mut order = order;
     let mut best: Option<(Vec<Schedule>, usize)> = None;
     let mut tried = Vec::new();
-    for _ in 0..budget.attempts.max(1) {
+    // a large fleet gets at least one priority order per robot, each moving one failed robot
+    // (and the robots in its way) to the front
+    let attempts = budget.attempts.max(tasks.len().min(MAX_ATTEMPTS_PER_FLEET)).max(1);
+    for _ in 0..attempts {
         if best.is_some() && stop.stopped() {
             break;
         }
