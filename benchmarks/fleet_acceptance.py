@@ -99,6 +99,8 @@ def mapf_case(base: Path, name: str, kind: str, agents: int, time_limit: float |
     if scen is None:
         return None
     grid = multigoal.OccupancyGrid.load(base / "maps" / f"{name}.map")
+    if len(load_scen(scen)) < agents:
+        return None  # the scenario has fewer agents
     tasks = load_tasks(scen, agents=agents)
     t = time.perf_counter()
     try:
@@ -147,13 +149,15 @@ def main() -> None:
             for robots, goals in VISIT_ALL:
                 records.append(fleet_case(base, name, "visit-all", robots, goals, seed, args.time_limit))
         print(f"{name}: done", flush=True)
+    header = ["map", "mode", "robots", "goals", "planned and valid", "with violations", "makespan", "sum", "mean s",
+              "max s"]
+    print(markdown_table(header, _summary(records, ["map", "mode", "robots", "goals"])), flush=True)
+    print()
+    if args.json:
+        Path(args.json).write_text(json.dumps({"fleets": records}, indent=1))
     agents = AGENTS[: 2 if args.quick else 3]
     mapf = [m for name in names for kind in ("random", "even") for n in agents
             if (m := mapf_case(base, name, kind, n, args.time_limit)) is not None]
-    header = ["map", "mode", "robots", "goals", "planned and valid", "with violations", "makespan", "sum", "mean s",
-              "max s"]
-    print(markdown_table(header, _summary(records, ["map", "mode", "robots", "goals"])))
-    print()
     header = ["map", "scenario", "agents", "planned and valid", "with violations", "makespan", "sum of costs", "mean s",
               "max s", "LaCAM", "LaCAM s", "LaCAM makespan (steps)", "LaCAM sum of costs (steps)"]
     rows = _summary(mapf, ["map", "scen", "agents"])
