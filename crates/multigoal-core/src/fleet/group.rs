@@ -15,7 +15,7 @@ use std::collections::{BinaryHeap, HashSet};
 
 use super::joint::Legs;
 use super::reservations::{min_distance, min_separation, Reservations, Waypoint};
-use super::spacetime::Unplanned;
+use super::spacetime::{merge_waits, Unplanned};
 use super::task::RobotTask;
 use crate::cell::{Cell, Point};
 use crate::map::collision::CollisionModel;
@@ -289,20 +289,6 @@ fn legs(grid: &OccupancyGrid, nodes: &[Node], goal: usize, tasks: &[&RobotTask])
             *leg = merge_waits(std::mem::take(leg));
         }
         out.push(legs);
-    }
-    out
-}
-
-/// Consecutive waits at one place become one wait.
-fn merge_waits(points: Vec<Waypoint>) -> Vec<Waypoint> {
-    let mut out: Vec<Waypoint> = Vec::with_capacity(points.len());
-    for w in points {
-        let n = out.len();
-        if n >= 2 && out[n - 1].p == w.p && out[n - 2].p == w.p {
-            out[n - 1].t = w.t;
-        } else {
-            out.push(w);
-        }
     }
     out
 }

@@ -189,7 +189,7 @@ fn trace(nodes: &[Node], goal: usize) -> Vec<Waypoint> {
 }
 
 /// Consecutive waits at one place become one wait.
-fn merge_waits(points: Vec<Waypoint>) -> Vec<Waypoint> {
+pub(super) fn merge_waits(points: Vec<Waypoint>) -> Vec<Waypoint> {
     let mut out: Vec<Waypoint> = Vec::with_capacity(points.len());
     for w in points {
         let n = out.len();
