@@ -55,6 +55,7 @@ test: rust-test lint pytest
 # Every suite of `multigoal bench` into benchmarks/results/, and benchmarks/RESULTS.md from them.
 bench: install
 	$(PY) -m pip install -q -r benchmarks/requirements.txt
+	cargo build -q --release --manifest-path benchmarks/astar-peer/Cargo.toml
 	$(PY) benchmarks/run_all.py --suites
 
 # Coverage-guided fuzzing of every file parser (atheris), FUZZ_SECONDS per target.

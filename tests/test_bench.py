@@ -5,6 +5,8 @@ from __future__ import annotations
 
 import csv
 import dataclasses
+import shutil
+import subprocess
 from pathlib import Path
 
 import pytest
@@ -14,6 +16,7 @@ from multigoal.bench import core, peers
 from multigoal.cli import main
 
 DATA = bench.find_data(None)
+ROOT = Path(__file__).resolve().parents[1]
 needs_data = pytest.mark.skipif(DATA is None, reason="shared benchmark data (movingai/, tsplib/) not found")
 
 
@@ -37,7 +40,7 @@ def test_paper_suites(tmp_path: Path, suite: str, rows: int, capsys: pytest.Capt
 
 
 @needs_data
-@pytest.mark.parametrize("suite,rows", [("bnm", 2), ("astar", 3), ("quality", 5), ("fleet", 2), ("scale", 2),
+@pytest.mark.parametrize("suite,rows", [("bnm", 2), ("astar", 5), ("quality", 5), ("fleet", 2), ("scale", 2),
                                         ("tsplib", 5)])
 def test_data_suites(tmp_path: Path, suite: str, rows: int) -> None:
     got = _run(tmp_path, suite)
@@ -83,6 +86,44 @@ def test_missing_peer(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     got = _run(tmp_path, "tsplib")
     assert [r["check"] for r in got if r["solver"] == "elkai"] == [peers.NOT_INSTALLED]
     assert peers.NOT_INSTALLED in (tmp_path / "tsplib.md").read_text(encoding="utf-8")
+
+
+@pytest.fixture(scope="session")
+def rust_peer() -> Path:
+    """The Rust A* peer binary, built here once (``cargo`` is on the machine wherever the core
+    builds)."""
+    if peers.rust_astar_binary() is None:
+        if shutil.which("cargo") is None:
+            pytest.skip(f"cargo not found; build the peer with {peers.RUST_ASTAR_BUILD}")
+        subprocess.run(peers.RUST_ASTAR_BUILD.split(), cwd=ROOT, check=True, capture_output=True)
+    binary = peers.rust_astar_binary()
+    assert binary is not None
+    return binary
+
+
+@needs_data
+def test_rust_peer_lengths_are_optimal(rust_peer: Path) -> None:
+    from multigoal.io.goals import load_scen
+
+    assert DATA is not None
+    problems = [q for q in load_scen(DATA / "movingai" / "scen" / "arena.map.scen") if q.start != q.goal][::16]
+    got = peers.rust_astar(DATA / "movingai" / "maps" / "arena.map", [(q.start, q.goal) for q in problems], 2)
+    assert got is not None and len(got) == len(problems) > 5
+    for q, ((ours_s, ours_len), (peer_s, peer_len)) in zip(problems, got, strict=True):
+        assert ours_len == pytest.approx(q.optimal_length, abs=1e-3)
+        assert peer_len == pytest.approx(q.optimal_length, abs=1e-3)
+        assert ours_s > 0 and peer_s > 0
+
+
+@needs_data
+def test_astar_suite_with_and_without_rust_peer(tmp_path: Path, rust_peer: Path,
+                                                monkeypatch: pytest.MonkeyPatch) -> None:
+    got = {r["tool"]: r for r in _run(tmp_path, "astar")}
+    assert got["multigoal-core"]["check"] == got["pathfinding-rs"]["check"] == "valid"
+    monkeypatch.setenv(peers.RUST_ASTAR_ENV, str(tmp_path / "absent"))
+    got = {r["tool"]: r for r in _run(tmp_path, "astar")}
+    assert got["pathfinding-rs"]["check"] == peers.NOT_INSTALLED
+    assert got["multigoal"]["check"] == "valid"
 
 
 def test_local_pool_matches_sequential() -> None:

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from multigoal.exceptions import SweepFormatError
+from multigoal.exceptions import ResultsFormatError, SweepFormatError
 from multigoal.sweep import load_sweep, run_sweep
 
 EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "sweep.yaml"
@@ -92,7 +92,9 @@ def test_schedulers_agree_and_write_the_ompl_tables(tmp_path):
                                            "version", "hostname", "cpuinfo", "date", "seed", "setup"]
     assert columns["plannerConfigs"] == ["id", "name", "settings"]
     assert columns["runs"][:3] == ["id", "experimentid", "plannerid"]
-    assert {"time", "length", "gap", "status", "checked", "makespan", "solved"} <= set(columns["runs"])
+    # OMPL's names for the properties it has (Planner Arena plots them beside OMPL's planners)
+    assert {"time", "memory", "solution_length", "gap", "status", "correct_solution", "solution_segments",
+            "makespan", "solved"} <= set(columns["runs"])
     assert conn.execute("SELECT COUNT(*) FROM experiments").fetchone()[0] == 4
     # OMPL's statistics script joins the tables this way for its views
     solved = conn.execute("SELECT AVG(solved) FROM plannerConfigs INNER JOIN experiments INNER JOIN runs "
@@ -118,6 +120,17 @@ def test_resume_skips_done_runs(tmp_path):
     assert (again.ran, again.skipped) == (5, 11)
     assert _rows(again.database).keys() == _rows(first.database).keys()
     assert run_sweep(sweep, tmp_path / "out", scheduler="none").ran == 0
+
+
+def test_older_database_is_refused_by_name(tmp_path):
+    out = tmp_path / "out"
+    out.mkdir()
+    conn = sqlite3.connect(out / "results.db")
+    conn.execute("CREATE TABLE runs (id INTEGER PRIMARY KEY, experimentid INTEGER, plannerid INTEGER, length REAL)")
+    conn.close()
+    with pytest.raises(ResultsFormatError, match="solution_length") as info:
+        run_sweep(load_sweep(_write(tmp_path, TINY)), out, scheduler="none")
+    assert "correct_solution" in info.value.missing and info.value.path == out / "results.db"
 
 
 def test_memory_guard_makes_a_row(tmp_path):

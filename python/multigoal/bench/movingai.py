@@ -21,7 +21,7 @@ if TYPE_CHECKING:
 
     from ..grid import OccupancyGrid
 
-#: (map, scenario file) of the ``bnm`` suite; the first three are the ``astar`` suite's.
+#: (map, scenario file) of the ``bnm`` suite.
 CASES = [("arena", "scen/arena.map.scen"), ("den312d", "scen/den312d.map.scen"),
          ("Berlin_1_256", "scen/Berlin_1_256.map.scen"), ("room-32-32-4", "scen-mapf/room-32-32-4-random-1.scen"),
          ("room-64-64-8", "scen-mapf/room-64-64-8-random-1.scen"),
@@ -32,8 +32,15 @@ CASES = [("arena", "scen/arena.map.scen"), ("den312d", "scen/den312d.map.scen"),
          ("warehouse-10-20-10-2-1", "scen-mapf/warehouse-10-20-10-2-1-random-1.scen")]
 QUALITY_MAPS = ["arena", "den312d", "room-32-32-4", "room-64-64-8", "maze-32-32-2", "random-64-64-10",
                 "warehouse-10-20-10-2-1", "Berlin_1_256", "maze-128-128-2"]
-#: Lengths agree with the scenario's optimum within this (its file prints 3-8 decimals).
+#: Lengths agree with the scenario's optimum within this absolute tolerance, or within
+#: :data:`RELATIVE` of it (the files print 6 significant digits: 2436.82 for 2436.8246).
 TOLERANCE = 1e-3
+RELATIVE = 1e-5
+
+
+def is_optimal(length: float, optimal: float) -> bool:
+    """Whether a length is the scenario's optimum as far as its file's digits tell."""
+    return abs(length - optimal) <= max(TOLERANCE, RELATIVE * optimal)
 
 
 @lru_cache(maxsize=16)
@@ -131,54 +138,84 @@ def bnm_figure(rows: list[Row]) -> Figure:
 # astar
 
 
+#: Maps of the ``astar`` suite: every map of the data with a scenario file of point queries.
+ASTAR_CASES = [("arena", "scen/arena.map.scen"), ("den312d", "scen/den312d.map.scen"),
+               ("Berlin_1_256", "scen/Berlin_1_256.map.scen"), ("32room_000", "scen/32room_000.map.scen"),
+               ("random512-10-0", "scen/random512-10-0.map.scen"), ("maze512-8-0", "scen/maze512-8-0.map.scen")]
+#: Runs per query of multigoal and of the Rust crates; the best one counts (the slow Python
+#: peers run once).
+REPEATS = 10
+
+
 def astar_tasks(p: Params) -> list[Task]:
-    """Scenario problems of arena, den312d and Berlin_1_256 (quick: arena)."""
-    return scenario_tasks("astar", CASES[:1] if p.quick else CASES[:3], p, 10)
+    """Scenario problems of every map with point scenarios (quick: arena)."""
+    return scenario_tasks("astar", ASTAR_CASES[:1] if p.quick else ASTAR_CASES, p, 10)
 
 
 def astar_run(task: Task) -> list[Row]:
-    """One query by multigoal's A* and by each installed peer: seconds, length, its match with
-    the scenario's optimum; multigoal's path goes through the checker too."""
+    """One query by multigoal's A* (through the Python API, and the core alone in the Rust peer
+    binary) and by each installed peer: seconds (best of :data:`REPEATS` for ours and the Rust
+    crate), length, its match with the scenario's optimum; multigoal's path goes through the
+    checker too."""
     from .. import api
 
     grid = movingai_map(task["data"], task["map"])
     start, goal = tuple(task["start"]), tuple(task["goal"])
     row = _public(task)
-    t = time.perf_counter()
-    r = api.find_path(grid, start, goal, planner="astar")
-    seconds = time.perf_counter() - t
+    seconds = math.inf
+    for _ in range(REPEATS):
+        t = time.perf_counter()
+        r = api.find_path(grid, start, goal, planner="astar")
+        seconds = min(seconds, time.perf_counter() - t)
     rows = [row | {"tool": "multigoal", "seconds": seconds, "length": r.length,
                    **(checked(grid, path_plan(grid, start, goal, r)) if r.status == "ok" else
                       {"check": "invalid", "reason": r.message})}]
+    measured: dict[str, tuple[float, float] | None] = {}
+    rust = peers.rust_astar(Path(task["data"]) / "movingai" / "maps" / f"{task['map']}.map", [(start, goal)], REPEATS)
+    for k, tool in enumerate(("multigoal-core", "pathfinding-rs")):
+        measured[tool] = None if rust is None else rust[0][k]
     for tool, query in (("scipy", peers.scipy_query), ("pathfinding", peers.pathfinding_query)):
-        if not peers.installed(tool):
+        measured[tool] = query(grid.blocked, start, goal) if peers.installed(tool) else None
+    for tool, result in measured.items():
+        if result is None:
             rows.append(row | {"tool": tool, "seconds": math.nan, "length": math.nan, "check": peers.NOT_INSTALLED,
                                "reason": ""})
             continue
-        secs, length = query(grid.blocked, start, goal)
-        match = abs(length - task["optimal"]) <= TOLERANCE
+        secs, length = result
+        match = is_optimal(length, task["optimal"])
         rows.append(row | {"tool": tool, "seconds": secs, "length": length, "check": "valid" if match else "invalid",
                            "reason": "" if match else f"length {length} differs from the optimum"})
     for x in rows:
-        x["matches_optimum"] = abs(x["length"] - task["optimal"]) <= TOLERANCE
+        x["matches_optimum"] = is_optimal(x["length"], task["optimal"])
     return rows
 
 
 def astar_summary(rows: list[Row]) -> Summary:
-    """Per map and tool: queries, mean ms, matches with the optimum, time over multigoal's."""
+    """Per map and tool: queries, mean ms, matches with the optimum, time over multigoal's
+    (through Python) and over multigoal-core's (the Rust search alone)."""
     out = []
-    ours = {m: mean(r["seconds"] for r in rs) for (m, t), rs in groups(rows, "map", "tool").items() if t == "multigoal"}
+    means = {key: mean(r["seconds"] for r in rs) for key, rs in groups(rows, "map", "tool").items()}
+
+    def ratio(ms: float, name: str, tool: str) -> str:
+        base = means.get((name, tool), math.nan)
+        return f"{ms / (1e3 * base):.2f}x" if math.isfinite(base) else ""
+
     for (name, tool), rs in groups(rows, "map", "tool").items():
         if rs[0]["check"] == peers.NOT_INSTALLED:
-            out.append([name, tool, peers.NOT_INSTALLED, "", "", "", ""])
+            out.append([name, tool, peers.NOT_INSTALLED, "", "", "", "", ""])
             continue
         ms = 1e3 * mean(r["seconds"] for r in rs)
-        out.append([name, tool, len(rs), fmt(ms, 3), sum(r["matches_optimum"] for r in rs),
-                    f"{ms / (1e3 * ours[name]):.1f}x", invalid(rs)])
-    return Summary(["map", "tool", "queries", "mean ms", "optimal length", "time / multigoal", "invalid"], out,
-                   ["MovingAI point queries, the same for every tool, in the same process; multigoal: "
-                    "find_path(planner='astar'); scipy: a full Dijkstra sweep from the start; pathfinding: "
-                    "python-pathfinding's AStarFinder(only_when_no_obstacle). Graphs and grids built untimed."])
+        out.append([name, tool, len(rs), fmt(ms, 4), sum(r["matches_optimum"] for r in rs),
+                    ratio(ms, name, "multigoal"), ratio(ms, name, "multigoal-core"), invalid(rs)])
+    return Summary(["map", "tool", "queries", "mean ms", "optimal length", "time / multigoal",
+                    "time / multigoal-core", "invalid"], out,
+                   ["MovingAI point queries, the same for every tool, on one machine; multigoal: "
+                    f"find_path(planner='astar') through Python, best of {REPEATS}; multigoal-core and "
+                    f"pathfinding-rs: the core's A* and the Rust `pathfinding` crate's `astar` (a successor "
+                    f"closure over the same grid) in one process of the peer binary "
+                    f"(`{peers.RUST_ASTAR_BUILD}`), best of {REPEATS}; scipy: a full Dijkstra sweep from the "
+                    "start; pathfinding: python-pathfinding's AStarFinder(only_when_no_obstacle), once. Maps, "
+                    "graphs and grids built untimed."])
 
 
 def astar_figure(rows: list[Row]) -> Figure:

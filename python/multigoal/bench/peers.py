@@ -6,7 +6,11 @@ from __future__ import annotations
 import importlib
 import itertools
 import math
+import os
+import shutil
+import subprocess
 import time
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -15,6 +19,13 @@ import numpy as np
 MODULES = {"elkai": "elkai", "ortools": "ortools.constraint_solver.pywrapcp", "scipy": "scipy.sparse.csgraph",
            "pathfinding": "pathfinding.finder.a_star"}
 NOT_INSTALLED = "not installed"
+#: The environment variable naming the Rust peer binary (else: PATH, then the project's build).
+RUST_ASTAR_ENV = "MULTIGOAL_ASTAR_PEER"
+#: How the Rust peer binary is built (from the project's folder).
+RUST_ASTAR_BUILD = "cargo build --release --manifest-path benchmarks/astar-peer/Cargo.toml"
+_RUST_ASTAR_NAME = "multigoal-astar-peer"
+_PROJECT_BUILD = Path(__file__).resolve().parents[3] / "benchmarks" / "astar-peer" / "target" / "release" / \
+    _RUST_ASTAR_NAME
 
 
 def installed(peer: str) -> bool:
@@ -97,3 +108,36 @@ def pathfinding_query(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
     if not path:
         return seconds, math.nan
     return seconds, math.fsum(math.sqrt(2.0) if a.x != b.x and a.y != b.y else 1.0 for a, b in itertools.pairwise(path))
+
+
+def rust_astar_binary() -> Path | None:
+    """The Rust peer binary (multigoal-core's A* beside the ``pathfinding`` crate's): the path
+    in ``MULTIGOAL_ASTAR_PEER``, else on ``PATH``, else the project's own build; ``None`` if
+    none is there (``make bench`` builds it)."""
+    named = os.environ.get(RUST_ASTAR_ENV)
+    if named:
+        return Path(named) if Path(named).is_file() else None
+    found = shutil.which(_RUST_ASTAR_NAME)
+    if found:
+        return Path(found)
+    return _PROJECT_BUILD if _PROJECT_BUILD.is_file() else None
+
+
+def rust_astar(map_file: Path, queries: list[tuple[tuple[int, int], tuple[int, int]]],
+               repeats: int) -> list[tuple[tuple[float, float], tuple[float, float]]] | None:
+    """Per query, (seconds, length) of multigoal-core's A* and of the ``pathfinding`` crate's, best
+    of ``repeats`` each, both in one process of the peer binary; ``None`` when it is not built.
+    A length is NaN where a search found no path."""
+    binary = rust_astar_binary()
+    if binary is None:
+        return None
+    lines = "".join(f"{s[0]} {s[1]} {g[0]} {g[1]}\n" for s, g in queries)
+    done = subprocess.run([str(binary), str(map_file), str(repeats)], input=lines, capture_output=True, text=True,
+                          check=False)
+    if done.returncode != 0:
+        raise RuntimeError(f"{binary} failed on {map_file}: {done.stderr.strip()}")
+    out = []
+    for line in done.stdout.splitlines():
+        ours_s, peer_s, ours_len, peer_len = (float(v) for v in line.split())
+        out.append(((ours_s, ours_len), (peer_s, peer_len)))
+    return out

@@ -1,9 +1,12 @@
 """Suite ``scale``: 10..2000 goals on a 512x512 MovingAI map and a generated 1024x1024 map; time
-and peak memory per instance, the plan's stage timings, and the fitted growth exponent.
+and peak memory per instance and per stage, and the fitted growth exponents.
 
 Peak memory is the peak resident set size (RSS, ``/proc/self/statm``) above its value before the
 call, sampled every 2 ms by a thread in the process that plans: it sees the Rust core's memory,
-which ``tracemalloc`` does not. Where ``/proc`` is absent it is NaN.
+which ``tracemalloc`` does not. Where ``/proc`` is absent it is NaN. The stages run one after the
+other inside one call of the core (distances, order, then the segments, each planned and
+enhanced in turn), so each sample is given to the stage whose interval, laid end to end from the
+plan's ``timings_ms``, holds it; a stage shorter than the sampling period may get no sample (NaN).
 """
 
 from __future__ import annotations
@@ -28,6 +31,10 @@ if TYPE_CHECKING:
 
 GOALS = (10, 100, 500, 1000, 2000)
 STAGES = ("distances", "order", "paths", "enhance", "total")
+#: Stages as they follow each other in time: paths and enhance alternate per segment.
+PHASES = ("distances", "order", "segments")
+#: RSS sampling period, seconds.
+PERIOD = 0.002
 #: The ordering at scale: the GA's generations grow too slow past a few hundred goals.
 ORDER: Final = "best"
 
@@ -54,25 +61,44 @@ def _rss_bytes() -> float:
         return math.nan
 
 
-def peak_rss(fn: Callable[[], Any]) -> tuple[Any, float, float]:
-    """``fn()``, its wall seconds and the peak RSS above the starting one, in MiB."""
-    base, peak, stop = _rss_bytes(), [0.0], threading.Event()
+def sampled_rss(fn: Callable[[], Any]) -> tuple[Any, float, float, list[tuple[float, float]]]:
+    """``fn()``, its wall seconds, the RSS before it (bytes), and the samples ``(seconds since
+    the start, RSS bytes)`` taken every :data:`PERIOD` while it ran (and one at its end)."""
+    base, samples, stop = _rss_bytes(), [], threading.Event()
+    t = time.perf_counter()
 
     def sample() -> None:
-        while not stop.wait(0.002):
-            peak[0] = max(peak[0], _rss_bytes())
+        while not stop.wait(PERIOD):
+            samples.append((time.perf_counter() - t, _rss_bytes()))
 
     thread = threading.Thread(target=sample, daemon=True)
     thread.start()
-    t = time.perf_counter()
     try:
         out = fn()
     finally:
         seconds = time.perf_counter() - t
         stop.set()
         thread.join()
-    peak[0] = max(peak[0], _rss_bytes())
-    return out, seconds, max(0.0, peak[0] - base) / 2**20
+    samples.append((seconds, _rss_bytes()))
+    return out, seconds, base, samples
+
+
+def _mib(peak: float, base: float) -> float:
+    return max(0.0, peak - base) / 2**20
+
+
+def phase_peaks(samples: list[tuple[float, float]], base: float, timings_ms: dict[str, float]) -> dict[str, float]:
+    """Peak RSS MiB above ``base`` per entry of :data:`PHASES`, the phases laid end to end from
+    the call's start by the plan's stage timings (``segments`` = paths + enhance)."""
+    lengths = [timings_ms.get("distances", 0.0), timings_ms.get("order", 0.0),
+               timings_ms.get("paths", 0.0) + timings_ms.get("enhance", 0.0)]
+    out, start = {}, 0.0
+    for phase, ms in zip(PHASES, lengths, strict=True):
+        end = start + ms / 1e3
+        inside = [rss for t, rss in samples if start <= t <= end]
+        out[phase] = _mib(max(inside), base) if inside else math.nan
+        start = end
+    return out
 
 
 def scale_tasks(p: Params) -> list[Task]:
@@ -93,30 +119,41 @@ def scale_run(task: Task) -> list[Row]:
 
     grid = scale_map(task["data"], task["map"])
     goals = api.random_goals(grid, task["goals"], seed=task.seed)
-    plan, seconds, mib = peak_rss(lambda: api.plan(grid, goals, order=ORDER, seed=task.seed))
+    plan, seconds, base, samples = sampled_rss(lambda: api.plan(grid, goals, order=ORDER, seed=task.seed))
     stages = {f"{s}_ms": plan.timings_ms.get(s, math.nan) for s in STAGES}
+    peaks = {f"{p}_peak_mib": v for p, v in phase_peaks(samples, base, plan.timings_ms).items()}
     return [{k: v for k, v in task.settings.items() if k != "data"} | {"seed": task.seed, "order": ORDER,
-            "seconds": seconds, "peak_rss_mib": mib, **stages, "status": str(plan.status), "length": plan.length,
-            **checked(grid, plan)}]
+            "seconds": seconds, "peak_rss_mib": _mib(max(rss for _, rss in samples), base), **peaks, **stages,
+            "status": str(plan.status), "length": plan.length, **checked(grid, plan)}]
 
 
-def exponent(rows: list[Row]) -> float:
-    """The slope of log(seconds) against log(goals): time grows as goals ** exponent."""
-    xs = [math.log(r["goals"]) for r in rows]
-    if len(set(xs)) < 2:
+def exponent(rows: list[Row], column: str = "seconds") -> float:
+    """The slope of log(column) against log(goals): the column grows as goals ** exponent."""
+    pairs = [(math.log(r["goals"]), math.log(max(r[column], 1e-9))) for r in rows if math.isfinite(r[column])]
+    if len({x for x, _ in pairs}) < 2:
         return math.nan
-    return float(np.polyfit(xs, [math.log(max(r["seconds"], 1e-9)) for r in rows], 1)[0])
+    return float(np.polyfit([x for x, _ in pairs], [y for _, y in pairs], 1)[0])
 
 
 def scale_summary(rows: list[Row]) -> Summary:
-    """Per map and goal count: seconds, peak MiB, stage ms; one note per map with its exponent."""
+    """Per map and goal count: seconds, peak MiB (whole call and per phase), stage ms; one note
+    per map with the fitted exponents of the time, of each stage's time and of the peak."""
     out = [[m, n, fmt(mean(r["seconds"] for r in rs), 3), fmt(mean(r["peak_rss_mib"] for r in rs), 1),
+            *[fmt(mean(r[f"{p}_peak_mib"] for r in rs), 1) for p in PHASES],
             *[fmt(mean(r[f"{s}_ms"] for r in rs), 1) for s in STAGES], invalid(rs)]
            for (m, n), rs in groups(rows, "map", "goals").items()]
-    fits = [f"{m}: time ~ goals^{fmt(exponent(rs))}" for (m,), rs in groups(rows, "map").items()]
-    return Summary(["map", "goals", "seconds", "peak RSS MiB", *[f"{s} ms" for s in STAGES], "invalid"], out,
-                   [f"`multigoal.plan(order='{ORDER}')`; peak RSS above the start of the call, sampled every 2 ms "
-                    "in the planning process; stage ms: the plan's `timings_ms`.", "Fitted growth: " + "; ".join(fits)])
+    fits = []
+    for (m,), rs in groups(rows, "map").items():
+        parts = [f"time ~ goals^{fmt(exponent(rs))}",
+                 *[f"{s} ~ goals^{fmt(exponent(rs, f'{s}_ms'))}" for s in STAGES[:-1]],
+                 f"peak RSS ~ goals^{fmt(exponent(rs, 'peak_rss_mib'))}"]
+        fits.append(f"{m}: " + ", ".join(parts))
+    return Summary(["map", "goals", "seconds", "peak RSS MiB", *[f"{p} peak MiB" for p in PHASES],
+                    *[f"{s} ms" for s in STAGES], "invalid"], out,
+                   [f"`multigoal.plan(order='{ORDER}')`; peak RSS above the start of the call, sampled every "
+                    f"{PERIOD * 1e3:g} ms in the planning process, for the whole call and per phase (phases laid end "
+                    "to end by the stage timings; segments = paths + enhance, which alternate); stage ms: the plan's "
+                    "`timings_ms`.", "Fitted growth: " + "; ".join(fits)])
 
 
 def scale_figure(rows: list[Row]) -> Figure:

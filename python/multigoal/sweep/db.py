@@ -21,6 +21,7 @@ from datetime import datetime
 from pathlib import Path
 from typing import Any
 
+from ..exceptions import ResultsFormatError
 from .run import FIELDS, STATUSES
 
 __all__ = ["CSV_COLUMNS", "ResultsDB"]
@@ -36,8 +37,9 @@ CREATE TABLE IF NOT EXISTS enums
     (name VARCHAR(512), value INTEGER, description TEXT, PRIMARY KEY (name, value));
 CREATE TABLE IF NOT EXISTS runs
     (id INTEGER PRIMARY KEY AUTOINCREMENT, experimentid INTEGER, plannerid INTEGER,
-     time REAL, memory REAL, status ENUM, solved BOOLEAN, checked BOOLEAN, length REAL, gap REAL, makespan REAL,
-     check_time REAL, seed INTEGER, segments INTEGER, failed_segments INTEGER, fallback_segments INTEGER,
+     time REAL, memory REAL, status ENUM, solved BOOLEAN, correct_solution BOOLEAN, solution_length REAL,
+     gap REAL, makespan REAL, check_time REAL, seed INTEGER, solution_segments INTEGER, failed_segments INTEGER,
+     fallback_segments INTEGER,
      FOREIGN KEY (experimentid) REFERENCES experiments(id) ON DELETE CASCADE,
      FOREIGN KEY (plannerid) REFERENCES plannerConfigs(id) ON DELETE CASCADE);
 CREATE TABLE IF NOT EXISTS progress
@@ -47,8 +49,13 @@ CREATE TABLE IF NOT EXISTS sweepRuns
     (runid INTEGER PRIMARY KEY, key VARCHAR(64) NOT NULL UNIQUE, instance TEXT, message TEXT,
      FOREIGN KEY (runid) REFERENCES runs(id) ON DELETE CASCADE);
 """
-#: The measured columns of ``runs`` (the row fields less the message, which is in ``sweepRuns``).
-_RUN_COLUMNS = tuple(f for f in FIELDS if f != "message")
+#: The row fields that OMPL names otherwise (its properties ``solution length REAL``, ``correct
+#: solution BOOLEAN``, ``solution segments INTEGER``): their ``runs`` columns carry OMPL's names so
+#: that Planner Arena plots them with OMPL's planners; the CSV keeps the short names.
+OMPL_NAMES = {"length": "solution_length", "checked": "correct_solution", "segments": "solution_segments"}
+#: The measured fields stored in ``runs`` (the row fields less the message, which is in ``sweepRuns``).
+_RUN_FIELDS = tuple(f for f in FIELDS if f != "message")
+_RUN_COLUMNS = tuple(OMPL_NAMES.get(f, f) for f in _RUN_FIELDS)
 #: The columns of ``results.csv``, in order.
 CSV_COLUMNS = ("key", "experiment", "map", "goals", "robots", "pipeline", "seed", "status", "solved", "checked",
                "length", "gap", "makespan", "time", "check_time", "memory", "segments", "failed_segments",
@@ -74,6 +81,13 @@ class ResultsDB:
         self.conn = sqlite3.connect(path)
         self.conn.execute("PRAGMA foreign_keys = ON")
         self.conn.executescript(_SCHEMA)
+        columns = {row[1] for row in self.conn.execute("PRAGMA table_info(runs)")}
+        if not set(_RUN_COLUMNS) <= columns:
+            self.conn.close()
+            missing = tuple(sorted(set(_RUN_COLUMNS) - columns))
+            raise ResultsFormatError(f"its runs table lacks the columns {', '.join(missing)} (written by an older "
+                                     "multigoal?); sweep into a new folder or move the file away", path=path,
+                                     missing=missing)
         self.conn.executemany("INSERT OR IGNORE INTO enums VALUES ('status', ?, ?)", list(enumerate(STATUSES)))
         self.conn.commit()
 
@@ -112,7 +126,7 @@ class ResultsDB:
 
     def add(self, key: str, instance: str, experiment: int, planner: int, seed: int, row: dict[str, Any]) -> None:
         """Store one run's row (committed at once: an interrupted sweep keeps it)."""
-        values = [STATUSES.index(v) if c == "status" else v for c, v in ((c, row[c]) for c in _RUN_COLUMNS)]
+        values = [STATUSES.index(v) if c == "status" else v for c, v in ((c, row[c]) for c in _RUN_FIELDS)]
         cur = self.conn.execute(
             f"INSERT INTO runs (experimentid, plannerid, seed, {', '.join(_RUN_COLUMNS)}) "
             f"VALUES (?, ?, ?, {', '.join('?' * len(_RUN_COLUMNS))})", (experiment, planner, seed, *values))
@@ -123,8 +137,8 @@ class ResultsDB:
     def finish(self) -> None:
         """Gaps and the experiments' total times, from every run in the database."""
         best: dict[str, float] = {}
-        rows = self.conn.execute("SELECT r.id, s.instance, r.length, r.solved AND r.checked FROM runs r "
-                                 "JOIN sweepRuns s ON s.runid = r.id").fetchall()
+        rows = self.conn.execute("SELECT r.id, s.instance, r.solution_length, r.solved AND r.correct_solution "
+                                 "FROM runs r JOIN sweepRuns s ON s.runid = r.id").fetchall()
         for _, instance, length, good in rows:
             if good and length is not None and length > 0:
                 best[instance] = min(best.get(instance, math.inf), length)
@@ -139,8 +153,9 @@ class ResultsDB:
     def rows(self) -> list[dict[str, Any]]:
         """Every run as a row of :data:`CSV_COLUMNS`, by experiment, pipeline and seed."""
         cur = self.conn.execute(
-            "SELECT s.key, e.name, e.map, e.goals, e.robots, p.name, r.seed, r.status, r.solved, r.checked, r.length, "
-            "r.gap, r.makespan, r.time, r.check_time, r.memory, r.segments, r.failed_segments, r.fallback_segments, "
+            "SELECT s.key, e.name, e.map, e.goals, e.robots, p.name, r.seed, r.status, r.solved, r.correct_solution, "
+            "r.solution_length, r.gap, r.makespan, r.time, r.check_time, r.memory, r.solution_segments, "
+            "r.failed_segments, r.fallback_segments, "
             "s.message FROM runs r JOIN sweepRuns s ON s.runid = r.id JOIN experiments e ON e.id = r.experimentid "
             "JOIN plannerConfigs p ON p.id = r.plannerid ORDER BY r.experimentid, r.plannerid, r.seed")
         out = []
