@@ -82,7 +82,7 @@ def _public(task: Task) -> Row:
 
 def bnm_tasks(p: Params) -> list[Task]:
     """Scenario problems of ten maps (quick: two)."""
-    return scenario_tasks("bnm", CASES[3:5] if p.quick else CASES, p, 20)
+    return scenario_tasks("bnm", CASES[3:5] if p.quick else CASES, p, 100)
 
 
 def bnm_run(task: Task) -> list[Row]:
@@ -236,7 +236,7 @@ def astar_figure(rows: list[Row]) -> Figure:
 def quality_tasks(p: Params) -> list[Task]:
     """Random 10-goal sets on nine maps (quick: one map, 4 goals)."""
     maps, goals = (QUALITY_MAPS[2:3], 4) if p.quick else (QUALITY_MAPS, 10)
-    return tasks_over("quality", [{"data": str(p.data), "map": m, "goals": goals} for m in maps], p.count(2), p.seed)
+    return tasks_over("quality", [{"data": str(p.data), "map": m, "goals": goals} for m in maps], p.count(10), p.seed)
 
 
 def quality_run(task: Task) -> list[Row]:
@@ -295,7 +295,7 @@ def fleet_tasks(p: Params) -> list[Task]:
     """Robots and goals scaling (quick: two small cells)."""
     cases = [("random-64-64-10", "split", 2, 4), ("random-64-64-10", "visit-all", 2, 2)] if p.quick else FLEET_CASES
     cells = [{"data": str(p.data), "map": m, "mode": mode, "robots": r, "goals": g} for m, mode, r, g in cases]
-    return tasks_over("fleet", cells, p.count(1), p.seed)
+    return tasks_over("fleet", cells, p.count(3), p.seed)
 
 
 def fleet_run(task: Task) -> list[Row]:

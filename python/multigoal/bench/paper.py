@@ -52,7 +52,7 @@ def table1_tasks(p: Params) -> list[Task]:
     """Three environments x 2..20 goals (quick: 2 and 4 goals on environment 1)."""
     envs, goals = ((1,), GOAL_COUNTS[:2]) if p.quick else ((1, 2, 3), GOAL_COUNTS)
     cells = [{"suite": f"env{e}", "goals": n, "robots": 1} for e in envs for n in goals]
-    return tasks_over("table1", cells, p.count(5), p.seed)
+    return tasks_over("table1", cells, p.count(100), p.seed)
 
 
 def table1_run(task: Task) -> list[Row]:
@@ -100,7 +100,7 @@ def table3_tasks(p: Params) -> list[Task]:
     scenarios, robots = (["first"], ROBOT_COUNTS[:2]) if p.quick else (list(TABLE2_SCENARIOS), ROBOT_COUNTS)
     cells = [{"suite": s if m == "planned" else f"{s}-{m}", "scenario": s, "goals": len(TABLE2_SCENARIOS[s]),
               "robots": k, "method": m} for s in scenarios for k in robots for m in METHODS]
-    return tasks_over("table3", cells, p.count(3), p.seed)
+    return tasks_over("table3", cells, p.count(20), p.seed)
 
 
 def table3_run(task: Task) -> list[Row]:

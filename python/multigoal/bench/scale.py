@@ -107,7 +107,7 @@ def scale_tasks(p: Params) -> list[Task]:
     tasks: list[Task] = []
     for m in maps:
         for n in goals:
-            for k in range(p.count(1)):
+            for k in range(p.count(3)):
                 tasks.append(Task("scale", len(tasks), p.seed + k, {"data": str(p.data), "map": m, "goals": n,
                                                                      "instance": k}))
     return tasks

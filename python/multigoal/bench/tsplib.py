@@ -32,7 +32,7 @@ def tsplib_tasks(p: Params) -> list[Task]:
     tasks: list[Task] = []
     for name in names[:1] if p.quick else names:
         for solver in SOLVERS:
-            for k in range(p.count(1)):
+            for k in range(p.count(3)):
                 tasks.append(Task("tsplib", len(tasks), p.seed + k,
                                   {"data": str(p.data), "instance_name": name, "solver": solver, "instance": k}))
     return tasks
