@@ -15,7 +15,8 @@ $(PY):
 # maturin develop is incremental: it rebuilds the extension only when the Rust sources change,
 # and installs the package's dependencies and the named extras.
 install: $(PY)
-	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release -q --extras test
+	VIRTUAL_ENV=$(abspath $(VENV)) MULTIGOAL_PYTHON=$(abspath $(PY)) $(VENV)/bin/maturin develop --release -q \
+		--extras test --pip-path tools/quiet-pip
 
 demo: install
 	$(VENV)/bin/multigoal demo --out $(OUT) --animate

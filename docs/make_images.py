@@ -1,6 +1,10 @@
-"""Makes the pictures of docs/pictures.md with the multigoal command itself, on the bundled maps.
+"""Makes the pictures of the documentation with the multigoal command itself, on the bundled maps.
 
     python docs/make_images.py [--out docs/images] [--dpi 85]
+
+The documentation build (``make docs``) calls :func:`make_images` into the site, so the site's
+pictures are always the current code's; ``docs/images`` holds the same pictures for the README
+and for reading the Markdown files on their own.
 
 Every picture is written by ``multigoal render`` (or ``animate``) from plans that ``multigoal
 plan`` and ``multigoal compare`` write here first; the results CSV of Figures 8 and 12 is
@@ -63,15 +67,12 @@ def measure(path: Path, instances: int) -> Path:
     return path
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", type=Path, default=HERE / "images")
-    parser.add_argument("--dpi", type=int, default=85)
-    parser.add_argument("--instances", type=int, default=5, help="plans per cell of results.csv")
-    args = parser.parse_args()
-    out, dpi = args.out, str(args.dpi)
+def make_images(out: Path, dpi: int = 85, instances: int = 5, view: bool = False) -> None:
+    """Every picture into ``out`` (and, with ``view``, ``view.html``: the browser viewer on the
+    fleet plan)."""
     out.mkdir(parents=True, exist_ok=True)
     env1, small = str(multigoal.data.path("paper-env1.map")), str(multigoal.data.path("paper-48x44.map"))
+    d = str(dpi)
     with tempfile.TemporaryDirectory() as scratch:
         work = Path(scratch)
         goals = work / "table2-first.csv"
@@ -83,21 +84,31 @@ def main() -> int:
             "astar", "--combination", "exact", "--out", str(work / "compare"))
         one, fleet = str(work / "one" / "plan.json"), str(work / "fleet" / "plan.json")
         for kind in ("paper", "tour", "initial", "path"):
-            run("render", env1, one, "--what", kind, "--out", str(out / f"{kind}.png"), "--dpi", dpi)
+            run("render", env1, one, "--what", kind, "--out", str(out / f"{kind}.png"), "--dpi", d)
         run("render", env1, one, "--what", "paper", "--resolution", "0.05", "--origin", "1.5,-2,0", "--out",
-            str(out / "paper-metres.png"), "--dpi", dpi)
+            str(out / "paper-metres.png"), "--dpi", d)
         run("render", env1, one, "--what", "potential", "--segment", "4", "--out", str(out / "potential.png"),
-            "--dpi", dpi)
-        run("render", env1, str(work / "compare"), "--what", "compare", "--out", str(out / "compare.png"), "--dpi",
-            dpi)
-        run("render", small, fleet, "--what", "fleet", "--out", str(out / "fleet.png"), "--dpi", dpi)
+            "--dpi", d)
+        run("render", env1, str(work / "compare"), "--what", "compare", "--out", str(out / "compare.png"), "--dpi", d)
+        run("render", small, fleet, "--what", "fleet", "--out", str(out / "fleet.png"), "--dpi", d)
         run("render", small, fleet, "--what", "snapshots", "--times", "0,20,40,60,126.6", "--out",
-            str(out / "snapshots.png"), "--dpi", dpi)
-        run("render", small, fleet, "--what", "robots-sweep", "--out", str(out / "robots-sweep.png"), "--dpi", dpi)
+            str(out / "snapshots.png"), "--dpi", d)
+        run("render", small, fleet, "--what", "robots-sweep", "--out", str(out / "robots-sweep.png"), "--dpi", d)
         run("animate", small, fleet, "--out", str(out / "animation.gif"), "--fps", "6", "--duration", "5",
             "--dpi", "60")
-    results = measure(out / "results.csv", args.instances)
-    run("render", "--what", "figures", "--results", str(results), "--out", str(out / "figures.png"), "--dpi", dpi)
+        if view:
+            run("view", small, fleet, "--out", str(out / "view.html"), "--title", "Table 2, first goal set, 5 robots")
+    results = measure(out / "results.csv", instances)
+    run("render", "--what", "figures", "--results", str(results), "--out", str(out / "figures.png"), "--dpi", d)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=HERE / "images")
+    parser.add_argument("--dpi", type=int, default=85)
+    parser.add_argument("--instances", type=int, default=5, help="plans per cell of results.csv")
+    args = parser.parse_args()
+    make_images(args.out, args.dpi, args.instances)
     return 0
 
 

@@ -454,8 +454,7 @@ def test_non_finite_on_a_later_line_and_in_other_formats(tmp_path: Path) -> None
 
 @pytest.mark.parametrize(("header", "swapped"), [
     ("x,y", False), ("X Y", False), ("y,x", True), ("Y, X", True), ("row,col", True), ("col,row", False),
-    ("goal_y,goal_x", True), ("goal-x goal-y", False), ("a,b", False), ("y,b", True), ("a,x", True),
-    ("Column 1,Column 2", False),
+    ("goal_y,goal_x", True), ("goal-x goal-y", False), ("Goal X, Goal Y", False),
 ])
 def test_header_sets_the_column_order(tmp_path: Path, header: str, swapped: bool) -> None:
     sep = "," if "," in header else " "
@@ -466,6 +465,8 @@ def test_header_sets_the_column_order(tmp_path: Path, header: str, swapped: bool
 @pytest.mark.parametrize(("header", "words"), [
     ("x,x", "names the x column twice"), ("row, y", "names the y column twice"),
     ("x,y,z", "header has 3 names, expected 2"), ("goals", "header has 1 name,"),
+    ("a,b", "header column 'a' is not a coordinate"), ("y,b", "header column 'b' is not a coordinate"),
+    ("a,x", "header column 'a' is not a coordinate"), ("Column 1,Column 2", "'Column 1' is not a coordinate"),
 ])
 def test_bad_headers(tmp_path: Path, header: str, words: str) -> None:
     path = write(tmp_path, "g.csv", f"{header}\n1,2\n")

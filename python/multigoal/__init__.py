@@ -4,7 +4,7 @@ Coordinates everywhere: cell ``(x, y)`` is column ``x``, row ``y``, 0-based, row
 distances in cells. See the README for the collision model.
 """
 
-from . import options
+from . import data, options
 from .api import (DISTANCES, ENHANCERS, FALLBACKS, GA_DEFAULTS, MODES, OBJECTIVES, ORDERS, PLANNERS, POTENTIALS,
                   PathResult, find_path, order_goals, plan, random_goals, solve_tsp)
 from .check import CheckProblem, CheckReport, check, check_fleet
@@ -26,5 +26,5 @@ __all__ = [
     "MapFormatError", "MapLimitError", "MapSizeError", "MapInfo", "MultigoalError", "NonFiniteCoordinateError",
     "OccupancyGrid", "PathResult", "Plan", "PlanFormatError", "PlanLimitError", "PlanStatus", "RobotPlan", "Segment",
     "SegmentStatus", "Stop",
-    "check", "check_fleet", "compare", "find_path", "options", "order_goals", "plan", "random_goals", "solve_tsp",
+    "check", "check_fleet", "compare", "data", "find_path", "options", "order_goals", "plan", "random_goals", "solve_tsp",
 ]

@@ -318,6 +318,17 @@ def _read_points(path: str, what: str, real: bool = False) -> Any:
         return as_goals(path, real=real, what=what)
 
 
+def _first_starts(starts: Any, robots: int | None, source: str | None) -> Any:
+    """The first ``--robots`` starts of a longer starts file (a MAPF scenario lists many more
+    starts than a run uses), with a note on stderr; otherwise the starts as given (fewer
+    starts than robots stay an error of the planner, naming both)."""
+    if starts is None or robots is None or robots <= 1 or len(starts) <= robots:
+        return starts
+    print(f"note: --starts {source} lists {len(starts)} starts; using the first {robots} (--robots {robots})",
+          file=sys.stderr)
+    return starts[:robots]
+
+
 def _read_tasks(args: argparse.Namespace) -> Any:
     """The robots of ``--tasks`` or ``--scen`` (the first ``--agents`` of a scenario)."""
     from .io.tasks import load_tasks
@@ -461,6 +472,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
                 raise _Failure(f"{'--agents' if args.agents is not None else '--stay'} applies to --tasks or --scen")
             goals, source = _goals(args, grid)
             starts = None if args.starts is None else _read_points(args.starts, "starts file", _in_metres(args))
+            starts = _first_starts(starts, options.get("robots"), args.starts)
         radius = None if args.robot_radius_m is None else f"--robot-radius-m {_bound(args.robot_radius_m)}"
         with _planning(goals=source, random_goals=source, starts=args.starts or source,
                        robots=f"--robots {args.robots}", open_tours="--open", tasks=source, clearance=radius,
@@ -1030,6 +1042,26 @@ def _add_info(sub: Any) -> None:
     p.set_defaults(func=cmd_info)
 
 
+def _add_data(sub: Any) -> None:
+    p = sub.add_parser("data", help="list the bundled maps and goal files, or copy some into a folder")
+    p.add_argument("names", nargs="*", metavar="NAME", help="bundled files to copy (a ROS map's image comes along)")
+    p.add_argument("--out", type=Path, default=Path("."), help="folder to copy into (default: the current one)")
+    p.set_defaults(func=cmd_data)
+
+
+def cmd_data(args: argparse.Namespace) -> int:
+    """``multigoal data``: the bundled files, or copies of the named ones."""
+    from . import data
+
+    if not args.names:
+        for name in data.files():
+            print(name)
+        return 0
+    for written in data.copy(args.names, args.out):
+        print(f"wrote {written}")
+    return 0
+
+
 def _add_tsp(sub: Any) -> None:
     p = sub.add_parser("tsp", help="solve a TSPLIB EUC_2D instance; prints length, time and the tour as JSON")
     p.add_argument("file", type=_path_arg, help="TSPLIB .tsp file (EUC_2D)")
@@ -1245,8 +1277,8 @@ def _build_parser() -> argparse.ArgumentParser:
                             "141 output closed early (broken pipe); see docs/errors.md")
     parser.add_argument("--version", action="version", version=f"multigoal {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    for add in (_add_plan, _add_path, _add_check, _add_info, _add_tsp, _add_compare, _add_demo, _add_export,
-                _add_execute, _add_view, _add_render, _add_animate, _add_sweep, _add_bench):
+    for add in (_add_plan, _add_path, _add_check, _add_info, _add_data, _add_tsp, _add_compare, _add_demo,
+                _add_export, _add_execute, _add_view, _add_render, _add_animate, _add_sweep, _add_bench):
         add(sub)
     return parser
 

@@ -10,8 +10,8 @@ format from the file's suffix (case-insensitive) and returns an int64 array of s
     ``_`` that is not a number: ``nan`` and ``inf`` are numbers, so a first line ``nan,nan`` is a
     goal, and an error). The header sets the column order: ``y,x`` (or ``row,col``, or
     ``goal_y,goal_x``: the last word of a name counts, case-insensitive) means the first column is
-    ``y``; names that say neither (``a,b``) keep the order ``x,y``; naming one axis twice is an
-    error.
+    ``y``. Both names must say their axis: a header such as ``a,b`` or ``x,z`` is refused (the
+    columns would be a guess), and so is naming one axis twice.
 
 ``.json``
     ``[[x, y], ...]``, ``{"goals": [[x, y], ...]}`` (other keys ignored), or
@@ -388,9 +388,12 @@ def _header_order(fields: list[str], content: str, path: Path, line_no: int) -> 
     if axes[0] is not None and axes[0] == axes[1]:
         raise GoalFormatError(f"header names the {axes[0]} column twice: {describe(content)}", path=path,
                               line=line_no)
-    if axes[0] == "y" or axes[1] == "x":
-        return (1, 0)
-    return (0, 1)
+    if None in axes:
+        unknown = fields[axes.index(None)].strip()
+        raise GoalFormatError(f"header column {unknown!r} is not a coordinate: name the columns x and y (in "
+                              f"either order; also col/row, goal_x/goal_y): {describe(content)}", path=path,
+                              line=line_no)
+    return (1, 0) if axes[0] == "y" else (0, 1)
 
 
 def _number(text: str) -> int | float | None:
