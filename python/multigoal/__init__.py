@@ -26,5 +26,6 @@ __all__ = [
     "MapFormatError", "MapLimitError", "MapSizeError", "MapInfo", "MultigoalError", "NonFiniteCoordinateError",
     "OccupancyGrid", "PathResult", "Plan", "PlanFormatError", "PlanLimitError", "PlanStatus", "RobotPlan", "Segment",
     "SegmentStatus", "Stop",
-    "check", "check_fleet", "compare", "data", "find_path", "options", "order_goals", "plan", "random_goals", "solve_tsp",
+    "check", "check_fleet", "compare", "data", "find_path", "options", "order_goals", "plan", "random_goals",
+    "solve_tsp",
 ]
