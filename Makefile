@@ -6,7 +6,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 OUT ?= out/demo
 
-.PHONY: demo test install rust-test lint pytest browser bench fuzz stress clean
+.PHONY: demo test install rust-test lint pytest docs browser bench fuzz stress clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -51,7 +51,12 @@ browser:
 		&& [ -x "$(CHROMIUM)" ] || { echo "browser: no $(CHROMIUM) after installing chromium"; exit 1; }; \
 	else echo "browser: $(CHROMIUM) is missing; install it with: sudo apt-get install chromium"; exit 1; fi
 
-test: rust-test lint pytest
+test: rust-test lint pytest docs
+
+# The documentation site into out/site (docs/, mkdocs.yml); strict: a broken link, a missing
+# reference or any warning fails. Its pictures are drawn by the build (docs/hooks/generate.py).
+docs: install
+	$(PY) -m mkdocs build --strict -q
 
 # Every suite of `multigoal bench` into benchmarks/results/, and benchmarks/RESULTS.md from them.
 bench: install

@@ -10,13 +10,10 @@ exclude_docs: |
   hooks/
   make_images.py
   images/results.csv
+# The theme that ships with MkDocs: no dependency beyond MkDocs itself.
 theme:
-  name: material
-  features:
-    - navigation.sections
-    - navigation.top
-    - content.code.copy
-    - search.highlight
+  name: readthedocs
+  navigation_depth: 3
 validation:
   omitted_files: warn
   absolute_links: warn
@@ -64,6 +61,7 @@ nav:
   - Fleets: fleets.md
   - Execution and ROS 2:
       - Executing plans: execution.md
+      - "Walkthrough: an e-puck": walkthrough.md
       - Export for ROS 2, Nav2, Foxglove: export.md
   - Pictures and the viewer:
       - Pictures: pictures.md
@@ -79,6 +77,7 @@ nav:
   - Reference:
       - Python API: reference/api.md
       - Core binding (_core): reference/core.md
-      - Command line: reference/cli.md
+      - "Command line: conventions": cli.md
+      - "Command line: every command": reference/cli.md
   - Architecture: architecture.md
   - Changelog: changelog.md

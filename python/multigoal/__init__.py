@@ -1,7 +1,7 @@
 """multigoal: shortest collision-free multi-goal tours on 2D occupancy grids.
 
 Coordinates everywhere: cell ``(x, y)`` is column ``x``, row ``y``, 0-based, row 0 on top;
-distances in cells. See the README for the collision model.
+distances in cells. See docs/concepts/coordinates.md for the collision model.
 """
 
 from . import data, options
