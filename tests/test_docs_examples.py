@@ -190,6 +190,6 @@ def test_cli_page_lists_every_command() -> None:
 
 def test_readme_links_every_page() -> None:
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    linked = {m for m in re.findall(r"\]\((docs/[^)#]+\.md)", readme)}
+    linked = set(re.findall(r"\]\((docs/[^)#]+\.md)", readme))
     pages = {str(p.relative_to(ROOT)) for p in SOURCES[1:] if p.parent.name != "reference"}
     assert pages - linked == set(), f"pages the README does not link: {sorted(pages - linked)}"
