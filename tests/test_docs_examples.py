@@ -23,6 +23,7 @@ import sys
 import textwrap
 from dataclasses import dataclass
 from pathlib import Path
+from typing import Any
 
 import pytest
 import yaml
@@ -193,3 +194,48 @@ def test_readme_links_every_page() -> None:
     linked = set(re.findall(r"\]\((docs/[^)#]+\.md)", readme))
     pages = {str(p.relative_to(ROOT)) for p in SOURCES[1:] if p.parent.name != "reference"}
     assert pages - linked == set(), f"pages the README does not link: {sorted(pages - linked)}"
+
+
+def _subparsers(parser: Any) -> dict[str, Any]:
+    import argparse
+
+    return next((dict(a.choices) for a in parser._actions if isinstance(a, argparse._SubParsersAction)), {})
+
+
+def _inline_commands() -> list[tuple[str, str]]:
+    """The inline code spans that are a ``multigoal`` command line, with where they are."""
+    out = []
+    for source in SOURCES:
+        if source.name == "errors.md":  # wrong on purpose; tests/test_error_catalogue.py runs each row
+            continue
+        text = source.read_text(encoding="utf-8")
+        text = re.sub(r"^```.*?^```", "", text, flags=re.S | re.M)  # blocks run above
+        for span in re.findall(r"`(multigoal [^`]+)`", text):
+            out.append((f"{source.relative_to(ROOT)}", span))
+    return out
+
+
+@pytest.mark.parametrize(("where", "command"), _inline_commands(), ids=lambda v: v[:60])
+def test_inline_command_parses(where: str, command: str) -> None:
+    """Inline commands in prose, placeholders (MAP, PLAN.json) and all, are command lines the
+    parser takes: every option exists and every choice is one of its choices."""
+    import shlex
+
+    from multigoal.cli import _build_parser
+
+    line = re.split(r" # | \\?\| ", command, maxsplit=1)[0]  # a comment, a pipe
+    argv = shlex.split(line)[1:]
+    if len(argv) < 2 or any(c in command for c in "[(") or "..." in argv:
+        pytest.skip("a command's name or its syntax, not a command line")
+    parser = _build_parser()
+    errors: list[str] = []
+    parser.error = errors.append  # type: ignore[method-assign, assignment]
+    for sub in _subparsers(parser).values():
+        sub.error = errors.append  # type: ignore[method-assign, assignment]
+    try:
+        parser.parse_args(argv)
+    except SystemExit as exc:  # --help, --version
+        assert exc.code == 0
+    # a placeholder in the place of a choice (`multigoal bench SUITE`) is a pattern
+    placeholder = re.search(r"invalid choice: '([A-Z][A-Z0-9_.-]*)'", errors[0]) if errors else None
+    assert not errors or placeholder, f"{where}: `{command}`: {errors[0]}"
