@@ -90,7 +90,14 @@ def test_a_killed_worker_loses_no_run(cluster, tmp_path):
 def test_dask_local(tmp_path):
     (tmp_path / "sweep.yaml").write_text(SWEEP.replace("count: 6", "count: 2").replace("memory_limit: 4096\n", ""))
     sweep = load_sweep(tmp_path / "sweep.yaml")
-    report = run_sweep(sweep, tmp_path / "out", scheduler="dask-local", workers=2)
+    # Dask's default dashboard port taken (another sweep, a notebook): the local cluster still starts
+    with socket.socket() as busy:
+        try:
+            busy.bind(("127.0.0.1", 8787))
+            busy.listen()
+        except OSError:
+            pass  # already taken by something else: the same situation
+        report = run_sweep(sweep, tmp_path / "out", scheduler="dask-local", workers=2)
     none = run_sweep(sweep, tmp_path / "none", scheduler="none")
     assert report.ran == 8 and len(set(_keys(report.database))) == 8
     assert sorted(_keys(report.database)) == sorted(_keys(none.database))

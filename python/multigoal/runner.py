@@ -129,10 +129,11 @@ def _client(scheduler: str, workers: int | None, retries: int) -> Any:
                                      extra="cluster") from None
     if scheduler != "dask-local":
         return Client(scheduler, timeout="20s")
-    # the local scheduler's allowed-failures is ours to set (a remote scheduler has its own)
+    # the local scheduler's allowed-failures is ours to set (a remote scheduler has its own); its
+    # dashboard takes a free port: two sweeps started at once must not race for Dask's 8787
     with dask.config.set({"distributed.scheduler.allowed-failures": retries}):
         cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                               dashboard_address=None)
+                               dashboard_address="127.0.0.1:0")
     return Client(cluster)
 
 
