@@ -49,13 +49,15 @@ def test_a_time_limit_returns_the_ordered_plan_in_time(tmp_path: Path) -> None:
 
 
 def test_a_time_limit_returns_a_partial_plan_in_time(tmp_path: Path) -> None:
-    # exact paths on a large cluttered map: far more than one second of segments
+    # exact paths on a large cluttered map: far more than one second of segments (ordered by
+    # nearest neighbour, so that the second goes to the segments whatever the machine's load)
     rng = np.random.default_rng(1)
     np.save(tmp_path / "big.npy", rng.random((300, 300)) < 0.25)
     out = tmp_path / "out"
     started = time.monotonic()
     done = subprocess.run(_multigoal("plan", str(tmp_path / "big.npy"), "--random-goals", "2000", "--seed", "1",
-                                     "--planner", "exact", "--time-limit", "1", "--out", str(out)),
+                                     "--order", "nearest", "--planner", "exact", "--time-limit", "1", "--out",
+                                     str(out)),
                           capture_output=True, text=True, timeout=300, preexec_fn=_default_sigint)
     elapsed = time.monotonic() - started
     assert elapsed < 15, f"took {elapsed:.1f} s with --time-limit 1"

@@ -83,8 +83,10 @@ def ros_yaml(tmp_path: Path, text: str = "", name: str = "floor.yaml") -> Path:
 
 
 def doc_rows() -> list[list[str]]:
+    """The rows of the table of parser limits (the section "Resource limits of the file parsers")."""
     text = (ROOT / "docs" / "limits.md").read_text(encoding="utf-8")
-    rows = [line.strip().strip("|").split("|") for line in text.splitlines() if line.startswith("| ")]
+    section = text.split("## Resource limits of the file parsers", 1)[1].split("\n## ", 1)[0]
+    rows = [line.strip().strip("|").split("|") for line in section.splitlines() if line.startswith("| ")]
     return [[cell.strip() for cell in row] for row in rows[1:]]
 
 
