@@ -11,7 +11,7 @@
 //! of their radii.
 //!
 //! The graph must be acyclic. When it is not (robots that pass each other closely while both
-//! move, or a closed chain of robots), the segments of a cycle are halved ([`Route::halved`])
+//! move, or a closed chain of robots), the segments of its cycles are halved ([`Route::halved`])
 //! and the graph rebuilt, until it is acyclic; a cycle whose segments are all shorter than
 //! [`MIN_PIECE`], more than [`MAX_HALVINGS`] halvings, or a robot that would wait for one that
 //! never leaves its last waypoint, is a [`PlanError::NotExecutable`] naming the robots.
@@ -124,17 +124,20 @@ impl Dependencies {
 /// against it (the dynamic ordering of Pearce and Kelly: only the events between the two ends
 /// move). A path only climbs in that order, so a search for an event never leaves the events
 /// ranked at most as high, and an event ranked above another cannot reach it at all: most
-/// checks while conflicts are oriented end at once. An edge that closes a cycle leaves the
-/// order unusable; searches then cover the whole graph (the cycle is reported later).
+/// checks while conflicts are oriented end at once. An edge that would close a cycle is not
+/// added ([`EventGraph::add_edge`]): the graph stays acyclic, and that bound with it.
 struct EventGraph {
     offsets: Vec<usize>,
     succ: Vec<Vec<usize>>,
     pred: Vec<Vec<usize>>,
     rank: Vec<usize>,
-    cyclic: bool,
     /// Per event, the search that last visited it (no clearing between searches).
     mark: Vec<u32>,
+    /// Per event, the event the last search that visited it came from.
+    parent: Vec<usize>,
     search: u32,
+    /// Events visited by all searches so far: the work of keeping the order.
+    visits: usize,
 }
 
 impl EventGraph {
@@ -164,11 +167,17 @@ impl EventGraph {
         for (k, &(.., node)) in keyed.iter().enumerate() {
             rank[node] = k;
         }
-        Self { offsets, succ, pred, rank, cyclic: false, mark: vec![0; total], search: 0 }
+        Self { offsets, succ, pred, rank, mark: vec![0; total], parent: vec![0; total], search: 0, visits: 0 }
     }
 
     fn node(&self, robot: usize, piece: usize) -> usize {
         self.offsets[robot] + piece
+    }
+
+    /// The event `(robot, piece)` of a node.
+    fn event(&self, node: usize) -> (usize, usize) {
+        let robot = self.offsets.partition_point(|&o| o <= node) - 1;
+        (robot, node - self.offsets[robot])
     }
 
     /// A fresh search: every event unvisited.
@@ -188,6 +197,7 @@ impl EventGraph {
         self.mark[from] = id;
         let (mut stack, mut found) = (vec![from], Vec::new());
         while let Some(v) = stack.pop() {
+            self.visits += 1;
             if v == stop {
                 return (found, true);
             }
@@ -196,6 +206,7 @@ impl EventGraph {
             for &w in next {
                 if self.mark[w] != id && keep(self.rank[w]) {
                     self.mark[w] = id;
+                    self.parent[w] = v;
                     stack.push(w);
                 }
             }
@@ -203,19 +214,32 @@ impl EventGraph {
         (found, false)
     }
 
-    /// Adds the edge `u -> v` ("u happens before v"), keeping the order topological.
-    fn add_edge(&mut self, u: usize, v: usize) {
-        self.succ[u].push(v);
-        self.pred[v].push(u);
-        if self.cyclic || self.rank[u] < self.rank[v] {
-            return;
+    /// Adds the edge `u -> v` ("u happens before v"), keeping the order topological, unless
+    /// `v` already leads to `u`: then the graph stays as it was, and the error is the cycle the
+    /// edge closes, its events each waiting for the next (`u` first, `v` last).
+    ///
+    /// Such an edge is left out because no topological order survives it, and without one
+    /// every later search may cover the whole graph: on a long fleet (20 robots visiting all
+    /// goals of a 512 x 512 maze: 20 000 events, 100 000 searches) that took over a minute.
+    /// The caller still keeps the dependency, so the cycle is in the result and is halved; the
+    /// conflicts after it are oriented against the acyclic rest.
+    fn add_edge(&mut self, u: usize, v: usize) -> std::result::Result<(), Vec<usize>> {
+        if self.rank[u] < self.rank[v] {
+            self.succ[u].push(v);
+            self.pred[v].push(u);
+            return Ok(());
         }
         let (lo, hi) = (self.rank[v], self.rank[u]);
         let (ahead, cycle) = self.collect(v, true, |r| r <= hi, u);
         if cycle {
-            self.cyclic = true;
-            return;
+            let mut events = vec![u];
+            while let Some(&at) = events.last().filter(|&&at| at != v) {
+                events.push(self.parent[at]);
+            }
+            return Err(events);
         }
+        self.succ[u].push(v);
+        self.pred[v].push(u);
         let (behind, _) = self.collect(u, false, |r| r >= lo, usize::MAX);
         // the events behind u, then those ahead of v, take the same ranks in that order
         let by_rank = |mut nodes: Vec<usize>, rank: &[usize]| {
@@ -228,20 +252,27 @@ impl EventGraph {
         for (n, r) in moved.into_iter().zip(ranks) {
             self.rank[n] = r;
         }
+        Ok(())
     }
 
     /// Whether `to` can be reached from `from`.
     fn reaches(&mut self, from: usize, to: usize) -> bool {
-        if self.cyclic {
-            return self.collect(from, true, |_| true, to).1;
-        }
         let top = self.rank[to];
         self.rank[from] <= top && self.collect(from, true, |r| r <= top, to).1
     }
 }
 
-/// Every pair of conflicting pieces `(robot a, piece, robot b, piece)` with `a < b`.
+/// Every pair of conflicting pieces `(robot a, piece, robot b, piece)` with `a < b`, sorted.
 pub fn conflicts(routes: &[Route], reach: &[f64]) -> Vec<(usize, usize, usize, usize)> {
+    let mut out = Vec::new();
+    each_conflict(routes, reach, |a, ja, b, jb| out.push((a, ja, b, jb)));
+    out.sort_unstable();
+    out
+}
+
+/// Calls `f` with every pair of conflicting pieces `(robot a, piece, robot b, piece)`, `a < b`,
+/// in no particular order (a long fleet has a million: [`derive_at`] neither keeps nor sorts them).
+fn each_conflict(routes: &[Route], reach: &[f64], mut f: impl FnMut(usize, usize, usize, usize)) {
     // a sweep over the pieces by their left edge, each compared with those starting before
     // its right edge plus the largest reach sum
     let mut items: Vec<([f64; 4], usize, usize)> = Vec::new();
@@ -252,7 +283,6 @@ pub fn conflicts(routes: &[Route], reach: &[f64]) -> Vec<(usize, usize, usize, u
     }
     items.sort_by(|a, b| a.0[0].total_cmp(&b.0[0]));
     let widest = 2.0 * reach.iter().copied().fold(0.0, f64::max);
-    let mut out = Vec::new();
     for (i, &(bi, ri, ji)) in items.iter().enumerate() {
         for &(bk, rk, jk) in &items[i + 1..] {
             if bk[0] > bi[2] + widest {
@@ -266,12 +296,14 @@ pub fn conflicts(routes: &[Route], reach: &[f64]) -> Vec<(usize, usize, usize, u
                 continue;
             }
             if routes[ri].region(ji).distance(&routes[rk].region(jk)) < limit {
-                out.push(if ri < rk { (ri, ji, rk, jk) } else { (rk, jk, ri, ji) });
+                if ri < rk {
+                    f(ri, ji, rk, jk);
+                } else {
+                    f(rk, jk, ri, ji);
+                }
             }
         }
     }
-    out.sort_unstable();
-    out
 }
 
 /// Plan times closer than this are equal.
@@ -287,30 +319,60 @@ const TIE: f64 = 1e-9;
 /// holds both at once (robots passing close while both move, or one starting as the other
 /// arrives), these pairs are oriented after the others, in plan order, each the way that closes
 /// no cycle with the order so far (first come first if both do or neither does; a robot's last
-/// piece, which it never leaves, goes second, and its first, held from the start, first).
+/// piece, which it never leaves, goes second, and its first, held from the start, first). A
+/// pair that closes a cycle either way is left out of the order the later pairs are checked
+/// against (it is in the result, where [`order`] finds the cycle).
 pub fn derive_at(routes: &[Route], reach: &[f64]) -> Dependencies {
+    orient(routes, reach).deps
+}
+
+/// What [`derive_at`] finds.
+pub(super) struct Oriented {
+    /// The dependencies.
+    pub deps: Dependencies,
+    /// The cycles some of them close, each one's events waiting for the next, as in
+    /// [`Blocked::Cycle`] (the order of the others ignores the edges that close them).
+    pub cycles: Vec<Events>,
+    /// Events visited by the searches that kept the order.
+    #[cfg(test)]
+    pub visits: usize,
+}
+
+/// [`derive_at`], with the cycles found and the work done.
+pub(super) fn orient(routes: &[Route], reach: &[f64]) -> Oriented {
     let entry = |r: usize, j: usize| if j == 0 { f64::NEG_INFINITY } else { routes[r].plan_entry(j) };
     let last = |r: usize, j: usize| j + 1 == routes[r].piece_count();
     let leave = |r: usize, j: usize| if last(r, j) { f64::INFINITY } else { routes[r].plan_entry(j + 1) };
     let mut graph = EventGraph::new(routes);
-    // (waiting robot, its piece, robot waited for, its piece)
-    let mut chosen: Vec<(usize, usize, usize, usize)> = Vec::new();
+    // those the plan order orients, parked or not
+    let (mut parked, mut ordered) = (Vec::new(), Vec::new());
     let mut overlapping = Vec::new();
-    let mut add = |graph: &mut EventGraph, then: usize, tj: usize, first: usize, fj: usize| {
-        if !last(first, fj) {
-            let (u, v) = (graph.node(first, fj + 1), graph.node(then, tj));
-            graph.add_edge(u, v);
-        }
-        chosen.push((then, tj, first, fj));
-    };
-    for (a, ja, b, jb) in conflicts(routes, reach) {
+    each_conflict(routes, reach, |a, ja, b, jb| {
         let a_first = (entry(a, ja), a, ja).partial_cmp(&(entry(b, jb), b, jb)).is_some_and(std::cmp::Ordering::is_lt);
         let (first, fj, then, tj) = if a_first { (a, ja, b, jb) } else { (b, jb, a, ja) };
         if leave(first, fj) < entry(then, tj) - TIE {
-            add(&mut graph, then, tj, first, fj);
+            if last(first, fj) { &mut parked } else { &mut ordered }.push((then, tj, first, fj));
         } else {
             overlapping.push((entry(then, tj), first, fj, then, tj));
         }
+    });
+    // A dependency implied by another adds no path to the graph (its edge joins two events
+    // that the other's edge and the robots' own orders already join), so only the minimal ones
+    // the plan order gives enter it: a long fleet has a million conflicts, a few thousand of
+    // them minimal, and the graph is searched while the overlapping ones are oriented.
+    let mut chosen = minimal(ordered);
+    chosen.append(&mut parked);
+    let mut cycles: Vec<Events> = Vec::new();
+    let mut add = |graph: &mut EventGraph, then: usize, tj: usize, first: usize, fj: usize| {
+        if !last(first, fj) {
+            let (u, v) = (graph.node(first, fj + 1), graph.node(then, tj));
+            if let Err(cycle) = graph.add_edge(u, v) {
+                cycles.push(cycle.into_iter().map(|n| graph.event(n)).collect());
+            }
+        }
+    };
+    for &(then, tj, first, fj) in &chosen {
+        add(&mut graph, then, tj, first, fj);
     }
     overlapping.sort_by(|x, y| x.0.total_cmp(&y.0).then((x.1, x.2, x.3, x.4).cmp(&(y.1, y.2, y.3, y.4))));
     for (_, first, fj, then, tj) in overlapping {
@@ -322,33 +384,43 @@ pub fn derive_at(routes: &[Route], reach: &[f64]) -> Dependencies {
                 graph.reaches(from, to)
             }
         };
-        if closes(&mut graph, first, fj, then, tj) && !closes(&mut graph, then, tj, first, fj) {
-            add(&mut graph, first, fj, then, tj);
+        let way = if closes(&mut graph, first, fj, then, tj) && !closes(&mut graph, then, tj, first, fj) {
+            (first, fj, then, tj)
         } else {
-            add(&mut graph, then, tj, first, fj);
-        }
-    }
-    // per (waiting robot, robot waited for): (piece, other piece)
-    let mut pairs: BTreeMap<(usize, usize), Vec<(usize, usize)>> = BTreeMap::new();
-    for (then, tj, first, fj) in chosen {
-        pairs.entry((then, first)).or_default().push((tj, fj));
+            (then, tj, first, fj)
+        };
+        add(&mut graph, way.0, way.1, way.2, way.3);
+        chosen.push(way);
     }
     let mut of_robot = vec![Vec::new(); routes.len()];
-    for ((then, first), mut edges) in pairs {
-        // keep the Pareto-minimal edges: earliest own piece, latest piece waited for
-        edges.sort_unstable_by(|x, y| x.0.cmp(&y.0).then(y.1.cmp(&x.1)));
-        let mut latest: Option<usize> = None;
-        for (piece, other_piece) in edges {
-            if latest.is_none_or(|l| other_piece > l) {
-                latest = Some(other_piece);
-                of_robot[then].push(Dependency { piece, other: first, other_piece });
-            }
-        }
+    for (then, piece, other, other_piece) in minimal(chosen) {
+        of_robot[then].push(Dependency { piece, other, other_piece });
     }
     for deps in &mut of_robot {
         deps.sort_unstable();
     }
-    Dependencies { halvings: routes.iter().map(|r| r.halvings).sum(), of_robot }
+    let deps = Dependencies { halvings: routes.iter().map(|r| r.halvings).sum(), of_robot };
+    Oriented {
+        deps,
+        cycles,
+        #[cfg(test)]
+        visits: graph.visits,
+    }
+}
+
+/// The Pareto-minimal of dependencies `(waiting robot, its piece, robot waited for, its piece)`:
+/// per pair of robots, those that no other implies by an earlier own piece or a later piece
+/// waited for.
+fn minimal(mut deps: Vec<(usize, usize, usize, usize)>) -> Vec<(usize, usize, usize, usize)> {
+    // per pair: earliest own piece first, and for each, the latest piece waited for first
+    deps.sort_unstable_by(|x, y| (x.0, x.2, x.1).cmp(&(y.0, y.2, y.1)).then(y.3.cmp(&x.3)));
+    let mut out: Vec<(usize, usize, usize, usize)> = Vec::new();
+    for d in deps {
+        if out.last().is_none_or(|l| (l.0, l.2) != (d.0, d.2) || d.3 > l.3) {
+            out.push(d);
+        }
+    }
+    out
 }
 
 /// Why a set of dependencies cannot be followed.
@@ -453,36 +525,61 @@ pub fn order(routes: &[Route], deps: &Dependencies) -> std::result::Result<Event
 /// [`PlanError::NotExecutable`] for a cycle that halving does not break (see the module docs)
 /// or a robot that would wait for a parked one.
 pub fn derive(routes: &[Route], reach: impl Fn(&[Route]) -> Vec<f64>) -> Result<(Vec<Route>, Dependencies, Events)> {
+    derive_rounds(routes, reach).map(|(routes, deps, events, _)| (routes, deps, events))
+}
+
+/// [`derive`], with the number of times it oriented the conflicts of the whole fleet.
+pub(super) fn derive_rounds(
+    routes: &[Route],
+    reach: impl Fn(&[Route]) -> Vec<f64>,
+) -> Result<(Vec<Route>, Dependencies, Events, usize)> {
     let mut current: Vec<Route> = routes.to_vec();
+    let mut rounds = 0;
     loop {
-        let deps = derive_at(&current, &reach(&current));
+        rounds += 1;
+        let Oriented { deps, cycles, .. } = orient(&current, &reach(&current));
         let blocked = match order(&current, &deps) {
-            Ok(events) => return Ok((current, deps, events)),
+            Ok(events) => return Ok((current, deps, events, rounds)),
             Err(blocked) => blocked,
         };
         let Blocked::Cycle { events, .. } = &blocked else {
             return Err(not_executable(&current, &blocked));
         };
-        // halve the segments the cycle enters or leaves
-        let mut halve: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
-        for &(r, j) in events {
-            for p in [j, j.saturating_sub(1)] {
-                if let Piece::Segment(k) = Piece::of(p) {
-                    if current[r].segment_length(k) > MIN_PIECE {
-                        halve.entry(r).or_default().push(k);
-                    }
-                }
-            }
-        }
-        if halve.is_empty() || deps.halvings >= MAX_HALVINGS {
+        let own = halvable(&current, [events]);
+        if own.is_empty() || deps.halvings >= MAX_HALVINGS {
             return Err(not_executable(&current, &blocked));
         }
-        for (r, mut segments) in halve {
-            segments.sort_unstable();
-            segments.dedup();
+        // The cycles met while orienting are halved in the same round as the one `order`
+        // found: every round orients all conflicts anew (a million for a long fleet), and one
+        // cycle a round took as many rounds as the fleet has close passes (dozens). Near the
+        // budget, only that one is halved, so that the last halvings go to a cycle still there.
+        let all = halvable(&current, std::iter::once(events).chain(&cycles));
+        let count = |h: &BTreeMap<usize, Vec<usize>>| h.values().map(Vec::len).sum::<usize>();
+        let halve = if deps.halvings + count(&all) <= MAX_HALVINGS { all } else { own };
+        for (r, segments) in halve {
             current[r] = current[r].halved(&segments);
         }
     }
+}
+
+/// Per robot, the segments (sorted, distinct) that the `cycles` enter or leave, less those too
+/// short to halve.
+fn halvable<'a>(routes: &[Route], cycles: impl IntoIterator<Item = &'a Events>) -> BTreeMap<usize, Vec<usize>> {
+    let mut halve: BTreeMap<usize, Vec<usize>> = BTreeMap::new();
+    for &(r, j) in cycles.into_iter().flatten() {
+        for p in [j, j.saturating_sub(1)] {
+            if let Piece::Segment(k) = Piece::of(p) {
+                if routes[r].segment_length(k) > MIN_PIECE {
+                    halve.entry(r).or_default().push(k);
+                }
+            }
+        }
+    }
+    for segments in halve.values_mut() {
+        segments.sort_unstable();
+        segments.dedup();
+    }
+    halve
 }
 
 /// The error for dependencies that cannot be followed, with robot ids and piece names.

@@ -1,7 +1,7 @@
 //! Fleets executed by their dependency graph: crossing, following in a corridor, a swap at a
 //! passing place, each under adversarial delays, checked by the independent fleet checker.
 
-use super::dependencies::{derive, order, Blocked, Dependencies, Dependency};
+use super::dependencies::{derive, derive_rounds, order, orient, Blocked, Dependencies, Dependency};
 use super::schedule::{poses, timings};
 use super::*;
 use crate::map::grid::OccupancyGrid;
@@ -25,7 +25,10 @@ fn run_checked(robots: &[RobotInput], r: f64, delays: &[Vec<f64>]) -> f64 {
     let (routes, deps, events) = derive(&routes, |rs| vec![r; rs.len()]).unwrap();
     let motions: Vec<RouteMotion> = routes.iter().map(|x| turn_then_drive::motion(&body, x)).collect();
     let times = timings(&routes, &motions, &deps, &events, delays);
-    let grid = OccupancyGrid::new(40, 40, vec![false; 1600], 1600).unwrap();
+    // an open square with room for the fleet (shifted by 10 cells) and its delays
+    let far = robots.iter().flat_map(|x| &x.trajectory).map(|p| p.p.x.max(p.p.y)).fold(20.0, f64::max);
+    let side = far.ceil() as usize + 20;
+    let grid = OccupancyGrid::new(side, side, vec![false; side * side], side * side).unwrap();
     let trajs: Vec<FleetTrajectory> = motions
         .iter()
         .zip(&times)
@@ -217,4 +220,74 @@ fn a_single_robot_runs_its_legs_in_the_closed_form_time() {
     assert!((legs[1].time - (turn + 0.04 / e.max_linear_speed())).abs() < 1e-12);
     assert!((legs[1].rotation - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
     assert!((run.makespan() - legs[0].time - legs[1].time).abs() < 1e-12);
+}
+
+/// Two robots, ids `id` and `id + 1`, whose diagonals cross at `(dx, dy)` plus about (4, 2.5) as
+/// both start: the first ends its segment closer than twice the radius to where the second
+/// stands at the start, so each enters its segment only after the other has left its own, a
+/// cycle that halving breaks.
+fn crossing(id: usize, dx: f64, dy: f64) -> [RobotInput; 2] {
+    [
+        input(id, &[(0.0, 3.0 + dx, 5.0 + dy), (6.4, 5.0 + dx, dy)]),
+        input(id + 1, &[(0.0, 4.0 + dx, dy), (6.4, dx, 5.0 + dy)]),
+    ]
+}
+
+/// Robot `id` drives from `from` plus 1.5 `dir` along `dir` (a unit vector) through `steps`
+/// waypoints one cell apart, one a second; robot `id + 1` follows it from `from`, one and a half
+/// cells behind: every piece of the follower conflicts with the leader's pieces it is about to
+/// hold, most of them held at once in the plan.
+fn file(id: usize, from: (f64, f64), dir: (f64, f64), steps: usize) -> [RobotInput; 2] {
+    let line = |ahead: f64| -> Vec<(f64, f64, f64)> {
+        (0..=steps)
+            .map(|k| (k as f64, from.0 + (ahead + k as f64) * dir.0, from.1 + (ahead + k as f64) * dir.1))
+            .collect()
+    };
+    [input(id, &line(1.5)), input(id + 1, &line(0.0))]
+}
+
+fn routes_of(robots: &[RobotInput]) -> Vec<Route> {
+    robots.iter().map(|x| Route::from_trajectory(x.id, &x.trajectory, &x.goals).unwrap()).collect()
+}
+
+#[test]
+fn a_cycle_early_in_a_long_fleet_leaves_the_later_searches_short() {
+    // a cycle at the start, then a long file of two robots whose conflicts are oriented by
+    // searches: they stay within the events between their ends instead of covering the rest of
+    // the follower's route each, which made orienting a long fleet quadratic
+    let steps = 300;
+    let robots: Vec<RobotInput> =
+        crossing(0, 0.0, 0.0).into_iter().chain(file(2, (0.0, 10.0), (1.0, 0.0), steps)).collect();
+    let routes = routes_of(&robots);
+    let events: usize = routes.iter().map(Route::piece_count).sum();
+    let oriented = orient(&routes, &[0.5; 4]);
+    assert!(!oriented.cycles.is_empty(), "the crossing closes a cycle");
+    assert!(oriented.visits <= 4 * events, "{} events visited for {events} events", oriented.visits);
+}
+
+#[test]
+fn the_cycles_of_a_fleet_are_halved_together() {
+    // eight crossings far apart: one round halves them all, and the next finds no cycle
+    let robots: Vec<RobotInput> =
+        (0..8).flat_map(|k| crossing(2 * k, 12.0 * (k % 4) as f64, 12.0 * (k / 4) as f64)).collect();
+    let routes = routes_of(&robots);
+    assert_eq!(orient(&routes, &[0.5; 16]).cycles.len(), 8);
+    let (_, deps, _, rounds) = derive_rounds(&routes, |rs| vec![0.5; rs.len()]).unwrap();
+    assert!(deps.halvings >= 8, "{}", deps.halvings);
+    assert_eq!(rounds, 2);
+}
+
+#[test]
+fn a_long_fleet_with_cycles_stays_apart_under_delays() {
+    // crossings, a long file and a file crossed by another, every robot delayed in turn
+    let steps = 40;
+    let mut robots: Vec<RobotInput> = (0..3).flat_map(|k| crossing(2 * k, 12.0 * k as f64, 0.0)).collect();
+    robots.extend(file(6, (0.0, 10.0), (1.0, 0.0), steps));
+    // the second file comes up across the first as the first passes
+    robots.extend(file(8, (25.0, -8.0), (0.0, 1.0), steps));
+    let (_, deps, _) = derive(&routes_of(&robots), |rs| vec![0.5; rs.len()]).unwrap();
+    assert!(deps.halvings >= 3 && deps.of_robot[6].iter().any(|d| d.other >= 8), "{deps:?}");
+    for delays in adversarial(robots.len(), steps + 1) {
+        run_checked(&robots, 0.5, &delays);
+    }
 }
