@@ -8,6 +8,7 @@ import numpy as np
 from hypothesis import assume, given, settings, strategies as st
 
 import multigoal
+from conftest import shared_file
 from multigoal.execution import Delays, RobotModel, execute
 
 #: A robot 1 cm across on a 1 cm grid: radius 0.5 cells, the plans' default; 10 cm/s.
@@ -43,3 +44,17 @@ def test_delayed_fleets_stay_apart_and_visit_every_goal(case, seed, max_s):
     visited = {s.to_goal for r in run.plan.robots for s in r.segments if s.to_goal is not None}
     assert visited == set(range(len(goals)))
     assert multigoal.check(grid, run.plan).valid
+
+
+def test_a_long_fleet_with_cycles_stays_apart_under_delays():
+    """20 robots visiting every goal of a 256x256 city map: their routes close dozens of cycles,
+    halved together, and the dependencies keep them apart whatever the delays."""
+    grid = multigoal.OccupancyGrid.load(shared_file("movingai", "maps", "Berlin_1_256.map"))
+    plan = multigoal.plan(grid, multigoal.random_goals(grid, 5, seed=1), robots=20, mode="visit-all", seed=1)
+    assert plan.status == "ok"
+    v_max = SMALL.max_linear_speed / 0.01
+    for seed, max_s in [(1, 3.0), (2, 20.0)]:
+        run = execute(grid, plan, robot=SMALL, delays=Delays(seed, max_s), resolution=0.01)
+        assert run.halvings > 0
+        report = multigoal.check_fleet(grid, run.plan, v_max=v_max)
+        assert report.valid, [str(p) for p in report.problems]
