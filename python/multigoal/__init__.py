@@ -6,7 +6,7 @@ distances in cells. See docs/concepts/coordinates.md for the collision model.
 
 from . import data, options
 from .api import (DISTANCES, ENHANCERS, FALLBACKS, GA_DEFAULTS, MODES, OBJECTIVES, ORDERS, PLANNERS, POTENTIALS,
-                  PathResult, find_path, order_goals, plan, random_goals, solve_tsp)
+                  PathResult, find_path, find_paths, order_goals, plan, random_goals, solve_tsp)
 from .check import CheckProblem, CheckReport, check, check_fleet
 from .compare import CompareRow, compare
 from .exceptions import (ExecutionError, GoalFormatError, GoalLimitError, InternalError, InvalidGoalError,
@@ -26,6 +26,6 @@ __all__ = [
     "MapFormatError", "MapLimitError", "MapSizeError", "MapInfo", "MultigoalError", "NonFiniteCoordinateError",
     "OccupancyGrid", "PathResult", "Plan", "PlanFormatError", "PlanLimitError", "PlanStatus", "RobotPlan", "Segment",
     "SegmentStatus", "Stop",
-    "check", "check_fleet", "compare", "data", "find_path", "options", "order_goals", "plan", "random_goals",
-    "solve_tsp",
+    "check", "check_fleet", "compare", "data", "find_path", "find_paths", "options", "order_goals", "plan",
+    "random_goals", "solve_tsp",
 ]

@@ -13,14 +13,15 @@ from . import _core
 from .exceptions import InvalidParameterError
 from .grid import OccupancyGrid
 from .io.goals import as_goals
+from .io.limits import DEFAULT_LIMITS
 from .options import (OPTIONS, Distance, Enhance, Fallback, FleetMethod, GoalsFrame, Mode, Objective, Order, Planner,
                       Potential, choices)
 from .options import default as _d
-from .plan import MapInfo, Plan, RobotPlan, SegmentStatus
+from .plan import MapInfo, Plan, PlanStatus, RobotPlan, SegmentStatus, Stop
 from .world import GOALS_FRAMES, WorldInputs, clearance_of, world_inputs
 
 __all__ = ["DISTANCES", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "MODES", "OBJECTIVES", "ORDERS", "PLANNERS",
-           "POTENTIALS", "PathResult", "find_path", "order_goals", "plan", "random_goals", "solve_tsp"]
+           "POTENTIALS", "PathResult", "find_path", "find_paths", "order_goals", "plan", "random_goals", "solve_tsp"]
 
 #: Goal orderings (the core's table: :func:`multigoal.options.option` ``("order")`` has each
 #: one's doc): ``ga`` the paper's genetic algorithm, ``nearest``, ``given``, ``exact`` Held-Karp
@@ -74,6 +75,41 @@ def _with_defaults(given: dict[str, Any], names: tuple[str, ...]) -> dict[str, A
     out = {name: given.get(name, _d(name)) for name in names}
     out.update({k: v for k, v in given.items() if k not in out})
     return {k: v for k, v in out.items() if v is not None}
+
+
+#: Calls with the same options reuse their settings, converted once (by the core, into a
+#: :class:`multigoal._core.Settings`). Keys hold each option's value and the type of each
+#: numeric one (``1``, ``1.0`` and ``True`` are equal keys, not equal options); a call with an
+#: unhashable value is not cached. Only options the core accepted are kept.
+_CACHE_LIMIT = 512
+
+
+def _remember(cache: dict[Any, Any], key: Any, value: Any) -> None:
+    if len(cache) >= _CACHE_LIMIT:
+        cache.clear()
+    try:
+        cache[key] = value
+    except TypeError:  # an unhashable option value: converted on every call
+        pass
+
+
+def _lookup(cache: dict[Any, Any], key: Any) -> Any:
+    try:
+        return cache.get(key)
+    except TypeError:
+        return None
+
+
+_object_new = object.__new__
+_object_set = object.__setattr__
+
+
+def _instance(cls: type, fields: dict[str, Any]) -> Any:
+    """An instance of the dataclass ``cls`` with ``fields`` (every field, already of its type),
+    made without running ``__init__``: the hot path of :func:`plan` builds its results so."""
+    obj = _object_new(cls)
+    _object_set(obj, "__dict__", fields)
+    return obj
 
 
 #: The options a plan file records, in this order (``time_limit`` and fleet options when given).
@@ -155,6 +191,23 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
     :raises InvalidParameterError: for an unknown method name or an out-of-range number, or for
         ``robot_radius_m`` or ``goals_frame="world"`` on a map without a resolution.
     """
+    if (goals_frame == "cells" and robot_radius_m is None and starts is None and tasks is None and ga is None
+            and not fleet):
+        key = (order, planner, enhance, clearance, seed, robots, mode, robot_radius, potential, potential_weight,
+               fallback, exact_time_limit_ms, distance, exact_limit, best_time_limit_ms, objective, open_tours,
+               time_limit, fleet_method, type(clearance), type(seed), type(robots), type(robot_radius),
+               type(potential_weight), type(exact_time_limit_ms), type(exact_limit), type(best_time_limit_ms),
+               type(open_tours), type(time_limit))
+        cached = _lookup(_TOURS, key)
+        if cached is not None:
+            # options seen before (valid, one robot): only the grid and the goals are new
+            g = grid if isinstance(grid, OccupancyGrid) else OccupancyGrid.load(grid)
+            pts = _goal_array(goals)
+            clear, core, recorded = cached
+            raw = _core.plan_tour(g.model(clear), pts, core)
+            return _plan_from_core(g, pts, dict(recorded), raw)
+    else:
+        key = None
     g = _as_grid(grid)
     world = _world(g, goals_frame, goals, starts, tasks)
     if world is not None:
@@ -168,7 +221,7 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
     elif tasks is not None:
         raise InvalidParameterError("tasks apply to mode='assigned' only", name="tasks", value=tasks)
     else:
-        pts = np.ascontiguousarray(as_goals(goals), dtype=np.int64).reshape(-1, 2)
+        pts = _goal_array(goals)
     given = _options(ga, order=order, planner=planner, enhance=enhance, clearance=clearance, seed=seed,
                      potential=potential, potential_weight=potential_weight, fallback=fallback,
                      exact_time_limit_ms=exact_time_limit_ms, distance=distance, exact_limit=exact_limit,
@@ -177,11 +230,15 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
     settings = _with_defaults(given, _RECORDED)
     model = g.model(settings["clearance"])
     if starts is None and settings["robots"] == 1 and not fleet:
+        core = _core.Settings(settings)
+        settings.update(robot_radius=core.robot_radius(model.clearance), mode=settings["mode"], robots=1,
+                        order=core.order, distance=core.distance)
+        recorded = _recorded(settings, robot_radius_m=robot_radius_m)
+        if key is not None:
+            _remember(_TOURS, key, (settings["clearance"], core, dict(recorded)))
         with _naming_metres(world):
-            raw = _core.plan_tour(model, pts, settings)
-        settings.update(robot_radius=raw["robot_radius"], mode=settings["mode"], robots=1, order=raw["order"],
-                        distance=raw["distance"])
-        return _plan_from_core(g, pts, _recorded(settings, robot_radius_m=robot_radius_m), raw)
+            raw = _core.plan_tour(model, pts, core)
+        return _plan_from_core(g, pts, recorded, raw)
     first = as_goals(starts, what="starts file") if starts is not None else np.zeros((0, 2), dtype=np.int64)
     first = np.ascontiguousarray(first, dtype=np.int64).reshape(-1, 2)
     if starts is not None and settings["robots"] not in (1, len(first)):
@@ -192,6 +249,21 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
     settings.update(robot_radius=raw["robot_radius"], starts=raw["starts"].tolist(), order=raw["order"],
                     distance=raw["distance"])
     return _plan_from_core(g, pts, _recorded(settings, fleet=True, robot_radius_m=robot_radius_m), raw)
+
+
+#: Single-robot tours: per options key, the clearance, the core's settings and the recorded
+#: settings of the plan (copied into each plan).
+_TOURS: dict[Any, tuple[float, _core.Settings, dict[str, Any]]] = {}
+
+_INT64 = np.dtype(np.int64)
+
+
+def _goal_array(goals: Any) -> np.ndarray:
+    """The goals as a fresh C-contiguous ``(n, 2)`` int64 array (an int64 array is copied as is)."""
+    if (type(goals) is np.ndarray and goals.dtype is _INT64 and goals.ndim == 2 and goals.shape[1] == 2
+            and 0 < goals.shape[0] <= DEFAULT_LIMITS.goals):
+        return goals.copy()
+    return np.ascontiguousarray(as_goals(goals), dtype=np.int64).reshape(-1, 2)
 
 
 def _world(grid: OccupancyGrid, goals_frame: Any, goals: Any, starts: Any, tasks: Any) -> WorldInputs | None:
@@ -249,15 +321,21 @@ def _recorded(settings: dict[str, Any], fleet: bool = False, robot_radius_m: flo
     return {k: settings[k] for k in keys if k in settings}
 
 
+#: The core's status names as the plan's enums.
+_PLAN_STATUS = {str(v): v for v in PlanStatus}
+_STOPS: dict[Any, Stop | None] = {None: None, **{str(v): v for v in Stop}}
+
+
 def _plan_from_core(grid: OccupancyGrid, goals: np.ndarray, settings: dict[str, Any], raw: dict[str, Any]) -> Plan:
-    """The core's plan dict (the plan file's keys) as a :class:`Plan`: the same reader as for
-    plan files, so the two cannot drift."""
-    info = MapInfo(source=grid.source, width=grid.width, height=grid.height, resolution=grid.resolution,
-                   origin=grid.origin)
-    return Plan(map=info, settings=settings, goals=goals, status=raw["status"], length=raw["length"],
-                robots=[RobotPlan.from_dict(r) for r in raw["robots"]], timings_ms=dict(raw["timings_ms"]),
-                stopped=raw["stopped"], unvisited_goals=list(raw["unvisited_goals"]),
-                handed_over=list(raw["handed_over"]))
+    """The core's plan (the plan file's keys; its robots are :class:`RobotPlan` objects made
+    by the core, equal to the plan file reader's, as a test checks) as a :class:`Plan`."""
+    height, width = grid.blocked.shape
+    info = _instance(MapInfo, {"source": grid.source, "width": width, "height": height,
+                               "resolution": grid.resolution, "origin": grid.origin})
+    return _instance(Plan, {"map": info, "settings": settings, "goals": goals, "status": _PLAN_STATUS[raw["status"]],
+                            "length": raw["length"], "robots": raw["robots"], "timings_ms": raw["timings_ms"],
+                            "stopped": _STOPS[raw["stopped"]], "unvisited_goals": raw["unvisited_goals"],
+                            "handed_over": raw["handed_over"], "execution": None})
 
 
 @dataclass(frozen=True)
@@ -282,7 +360,17 @@ class PathResult:
         return self.length if self.optimal_length is None else self.optimal_length
 
 
+#: Coordinates below this in magnitude are exact as floats: a tuple or list of two such ints is
+#: a cell as it is (the general check below gives the same for it).
+_EXACT = 2**53
+
+
 def _cell(name: str, value: Any) -> tuple[int, int]:
+    if type(value) is tuple or type(value) is list:
+        if len(value) == 2:
+            x, y = value
+            if type(x) is int and type(y) is int and -_EXACT < x < _EXACT and -_EXACT < y < _EXACT:
+                return x, y
     from .io._files import describe
 
     try:
@@ -299,6 +387,24 @@ def _cell(name: str, value: Any) -> tuple[int, int]:
     return int(arr[0]), int(arr[1])
 
 
+#: Point queries: per options key, the clearance and the core's settings.
+_POINT_SETTINGS: dict[Any, tuple[float, _core.Settings]] = {}
+
+
+def _point_settings(planner: Any, enhance: Any, clearance: Any, potential: Any, potential_weight: Any,
+                    fallback: Any, exact_time_limit_ms: Any, time_limit: Any) -> tuple[float, _core.Settings]:
+    """The clearance and the settings of a point query, converted once per options."""
+    key = (planner, enhance, clearance, potential, potential_weight, fallback, exact_time_limit_ms, time_limit,
+           type(clearance), type(potential_weight), type(exact_time_limit_ms), type(time_limit))
+    cached = _lookup(_POINT_SETTINGS, key)
+    if cached is None:
+        settings = _options(planner=planner, enhance=enhance, clearance=clearance, potential=potential,
+                            potential_weight=potential_weight, fallback=fallback,
+                            exact_time_limit_ms=exact_time_limit_ms, time_limit=time_limit)
+        cached = (settings["clearance"], _core.Settings(settings))
+        _remember(_POINT_SETTINGS, key, cached)
+    return cached
+
 
 def find_path(grid: OccupancyGrid | str | PathLike[str], start: Any, goal: Any, *, planner: Planner = "astar",
               enhance: Enhance = "none", clearance: float = _d("clearance"), potential: Potential = _d("potential"),
@@ -310,15 +416,69 @@ def find_path(grid: OccupancyGrid | str | PathLike[str], start: Any, goal: Any, 
     :raises InvalidPointError: if start or goal is off the map or not free at the clearance.
     :raises InvalidParameterError: for an unknown method name.
     """
-    g = _as_grid(grid)
-    settings = _options(planner=planner, enhance=enhance, clearance=clearance, potential=potential,
-                        potential_weight=potential_weight, fallback=fallback, exact_time_limit_ms=exact_time_limit_ms,
-                        time_limit=time_limit)
-    raw = _core.find_path(g.model(settings["clearance"]), _cell("start", start), _cell("goal", goal), settings)
-    ok = raw["status"] != "failed"
-    return PathResult(status=SegmentStatus(raw["status"]), path=raw["path"],
-                      length=raw["length"] if ok else float("nan"), planner=raw["planner"], message=raw["message"],
-                      initial_path=raw["initial_path"], optimal_length=raw["optimal_length"], reason=raw["reason"])
+    g = grid if isinstance(grid, OccupancyGrid) else OccupancyGrid.load(grid)
+    clear, settings = _point_settings(planner, enhance, clearance, potential, potential_weight, fallback,
+                                      exact_time_limit_ms, time_limit)
+    return _core.find_path(g.model(clear), _cell("start", start), _cell("goal", goal), settings)
+
+
+def find_paths(grid: OccupancyGrid | str | PathLike[str], pairs: Any, *, planner: Planner = "astar",
+               enhance: Enhance = "none", clearance: float = _d("clearance"), potential: Potential = _d("potential"),
+               potential_weight: float = _d("potential_weight"), fallback: Fallback = "none",
+               exact_time_limit_ms: float = _d("exact_time_limit_ms"),
+               time_limit: float | None = None) -> list[PathResult]:
+    """The paths of many point queries at once, planned in parallel (the core's threads, one
+    search state each, without the GIL): the same paths as :func:`find_path` gives them one by
+    one, with the same options.
+
+    :param pairs: ``(n, 4)`` array-like of rows ``x0, y0, x1, y1``, or a sequence of
+        ``(start, goal)`` pairs of cells.
+    :param time_limit: seconds the whole batch may take; queries not planned by then fail with
+        reason ``time_limit``.
+    :returns: one :class:`PathResult` per pair, in the order given; a query without a path has
+        status ``failed`` (its message says why) and the others are kept.
+    :raises InvalidParameterError: if ``pairs`` is not such an array (the message names the
+        first bad pair), or for a bad option.
+    :raises InvalidPointError: if a start or goal is off the map or not free at the clearance;
+        the message names the pair (``pair 3: start point ...``) and its ``index`` attribute
+        holds its index.
+    """
+    g = grid if isinstance(grid, OccupancyGrid) else OccupancyGrid.load(grid)
+    clear, settings = _point_settings(planner, enhance, clearance, potential, potential_weight, fallback,
+                                      exact_time_limit_ms, time_limit)
+    return _core.find_paths(g.model(clear), _pair_array(pairs), settings)
+
+
+def _pair_array(pairs: Any) -> np.ndarray:
+    """The queries as a C-contiguous ``(n, 4)`` int64 array, each coordinate checked."""
+    from .io._files import describe
+
+    try:
+        arr = np.asarray(pairs, dtype=np.float64) if not isinstance(pairs, np.ndarray) else pairs
+    except (TypeError, ValueError, OverflowError):
+        arr = None
+    if arr is not None and arr.size == 0 and arr.ndim <= 2:
+        return np.zeros((0, 4), dtype=np.int64)
+    if arr is not None and arr.ndim == 3 and arr.shape[1:] == (2, 2):
+        arr = arr.reshape(-1, 4)
+    if arr is None or arr.ndim != 2 or arr.shape[1] != 4 or arr.dtype.kind not in "iuf":
+        shape = "" if arr is None else f" (got shape {arr.shape})"
+        raise InvalidParameterError(f"pairs must be an (n, 4) array of rows x0, y0, x1, y1 or a list of (start, goal) "
+                                    f"cell pairs{shape}", name="pairs", value=None)
+    if arr.dtype.kind in "iu" and arr.dtype.itemsize <= 8 and not (arr.dtype.kind == "u" and arr.dtype.itemsize == 8):
+        return np.ascontiguousarray(arr, dtype=np.int64)
+    values = arr.astype(np.float64)
+    bad = ~(np.isfinite(values) & (values == np.round(values))).all(axis=1)
+    if bad.any():
+        i = int(np.argmax(bad))
+        raise InvalidParameterError(f"pair {i} must be two cells with integer coordinates, got "
+                                    f"{describe(arr[i].tolist())}", name="pairs", value=None)
+    far = ~(np.abs(values) < 2.0**62).all(axis=1)
+    if far.any():
+        i = int(np.argmax(far))
+        raise InvalidParameterError(f"pair {i} {describe(arr[i].tolist())} is off every map (coordinates beyond "
+                                    f"2**62)", name="pairs", value=None)
+    return np.ascontiguousarray(values, dtype=np.int64)
 
 
 def order_goals(points: Any, *, order: Order = "ga", seed: int = _d("seed"), ga: dict[str, Any] | None = None,

@@ -4,10 +4,12 @@ use multigoal_core::cell::{Cell, Point};
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 
-/// Points as a `(k, 2)` float64 array.
+/// Points as a `(k, 2)` float64 array (one array object, owning its data).
 pub fn points_to_array<'py>(py: Python<'py>, points: &[Point]) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let flat: Vec<f64> = points.iter().flat_map(|p| [p.x, p.y]).collect();
-    PyArray1::from_vec(py, flat).reshape([points.len(), 2])
+    let array = numpy::ndarray::Array2::from_shape_vec((points.len(), 2), flat)
+        .map_err(|e| pyo3::exceptions::PyValueError::new_err(e.to_string()))?;
+    Ok(PyArray2::from_owned_array(py, array))
 }
 
 /// Cells as a `(k, 2)` int64 array.

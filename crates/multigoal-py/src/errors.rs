@@ -10,6 +10,7 @@ use std::sync::{Arc, Mutex};
 
 use multigoal_core::termination::Termination;
 
+use multigoal_core::problem::QueryError;
 use multigoal_core::{PlanError, PointProblem};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -139,6 +140,23 @@ pub fn to_pyerr(py: Python<'_>, err: &PlanError) -> PyErr {
     let kw = PyDict::new(py);
     match fill(err, &kw) {
         Ok(class) => make(py, class, &err.to_string(), Some(&kw)),
+        Err(e) => e,
+    }
+}
+
+/// The exception for a bad batch of queries: the pair's error, its message prefixed with
+/// `pair <index>: ` and the index kept as the attribute `index`.
+pub fn query_error(py: Python<'_>, err: &QueryError) -> PyErr {
+    let Some(index) = err.index else { return to_pyerr(py, &err.error) };
+    let kw = PyDict::new(py);
+    match fill(&err.error, &kw) {
+        Ok(class) => {
+            let e = make(py, class, &format!("pair {index}: {}", err.error), Some(&kw));
+            if let Err(failed) = e.value(py).setattr("index", index) {
+                return failed;
+            }
+            e
+        }
         Err(e) => e,
     }
 }

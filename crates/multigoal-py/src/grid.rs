@@ -85,8 +85,13 @@ impl PyCollisionModel {
     /// Component label per cell (`-1` where not free) and the size of each component.
     fn components<'py>(&self, py: Python<'py>) -> PyResult<(Bound<'py, PyArray2<i64>>, Vec<usize>)> {
         let model = self.inner.clone();
-        let (labels, sizes) = run(py, move || Ok(components(&model)))?;
-        let labels: Vec<i64> = labels.iter().map(|&l| if l == NOT_FREE { -1 } else { i64::from(l) }).collect();
+        let (labels, sizes) = run(py, move || {
+            let (labels, sizes) = components(&model);
+            Ok((
+                labels.iter().map(|&l| if l == NOT_FREE { -1 } else { i64::from(l) }).collect::<Vec<i64>>(),
+                sizes.clone(),
+            ))
+        })?;
         let g = self.inner.grid();
         Ok((PyArray1::from_vec(py, labels).reshape([g.height(), g.width()])?, sizes))
     }

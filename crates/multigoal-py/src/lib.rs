@@ -12,6 +12,7 @@ mod grid;
 mod options;
 mod plan;
 mod plan_dict;
+mod results;
 mod search;
 mod settings;
 mod verify;
@@ -23,7 +24,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     errors::install_quiet_panic_hook();
     m.add_class::<grid::PyGrid>()?;
     m.add_class::<grid::PyCollisionModel>()?;
+    m.add_class::<settings::PySettings>()?;
     m.add_function(wrap_pyfunction!(search::find_path, m)?)?;
+    m.add_function(wrap_pyfunction!(search::find_paths, m)?)?;
     m.add_function(wrap_pyfunction!(goals::random_goals, m)?)?;
     m.add_function(wrap_pyfunction!(plan::plan_tour, m)?)?;
     m.add_function(wrap_pyfunction!(plan::order_tour, m)?)?;

@@ -1,27 +1,54 @@
 //! `plan_tour`, `plan_fleet`, `order_tour`, `order_matrix`: problems built (and checked) by the
 //! core, run under a time limit and Ctrl-C; plans become plain dicts with numpy paths.
 
+use multigoal_core::options::{Enhance, Order, Planner};
 use multigoal_core::order::{order_matrix as core_order_matrix, order_points};
 use multigoal_core::pipeline::fleet::plan_fleet_tours;
 use multigoal_core::pipeline::tour::plan_tour as core_plan_tour;
 use multigoal_core::problem::{FleetProblem, RobotGoals, Starts, TourProblem};
+use multigoal_core::settings::TourSettings;
+use multigoal_core::termination::Termination;
 use numpy::PyReadonlyArray2;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::convert::{array_to_cells, array_to_points};
-use crate::errors::run_stoppable;
+use crate::errors::{run, run_stoppable};
 use crate::grid::PyCollisionModel;
-use crate::plan_dict::plan_to_dict;
+use crate::plan_dict::plan_with;
+use crate::results::robot;
 use crate::settings::{fleet_settings, tour_settings};
 
-/// Plans a closed single-robot tour through `goals` ((n, 2) int64) with the settings dict.
+/// Most cells of a map whose small tours run on the calling thread.
+const QUICK_CELLS: usize = 4096;
+/// Most goals of such a tour.
+const QUICK_GOALS: usize = 16;
+/// Most GA work (individuals x generations x goals) of such a tour.
+const QUICK_GA_WORK: usize = 20_000_000;
+
+/// Whether a tour is small enough to plan on the calling thread: a few milliseconds at most,
+/// so that Ctrl-C is seen as soon as it returns. Handing work to a pool thread and waiting for
+/// it costs several microseconds, more than planning a small tour.
+fn quick(settings: &TourSettings, cells: usize, goals: usize) -> bool {
+    let ga = &settings.ga;
+    let generations = if ga.generations == 0 { 600.max(60 * goals) } else { ga.generations };
+    let ga_work = ga.population.saturating_mul(generations).saturating_mul(goals);
+    cells <= QUICK_CELLS
+        && goals <= QUICK_GOALS
+        && settings.planner != Planner::Exact
+        && settings.fallback != Some(Planner::Exact)
+        && settings.enhance != Enhance::Taut
+        && (settings.order != Order::Ga || ga_work <= QUICK_GA_WORK)
+}
+
+/// Plans a closed single-robot tour through `goals` ((n, 2) int64) with the settings (a
+/// `Settings` or an options dict); the robots of the plan are `multigoal.RobotPlan`s.
 #[pyfunction]
 pub fn plan_tour<'py>(
     py: Python<'py>,
     model: &PyCollisionModel,
     goals: PyReadonlyArray2<'_, i64>,
-    settings: &Bound<'py, PyDict>,
+    settings: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let m = model.inner.clone();
     let cells = array_to_cells(&goals);
@@ -29,9 +56,14 @@ pub fn plan_tour<'py>(
     // the radius a fleet of this robot would have, recorded in the plan's settings
     let radius = fleet_settings(py, settings)?.radius_at(m.clearance());
     let (order, distance) = (parsed.order.name(), parsed.distance.name());
-    let plan =
-        run_stoppable(py, parsed.time_limit, move |stop| core_plan_tour(&TourProblem::new(m, cells, parsed)?, stop))?;
-    let out = plan_to_dict(py, &plan)?;
+    let plan = if quick(&parsed, m.grid().cell_count(), cells.len()) {
+        run(py, move || {
+            core_plan_tour(&TourProblem::new(m, cells, parsed)?, &Termination::within_seconds(parsed.time_limit))
+        })?
+    } else {
+        run_stoppable(py, parsed.time_limit, move |stop| core_plan_tour(&TourProblem::new(m, cells, parsed)?, stop))?
+    };
+    let out = plan_with(py, &plan, robot)?;
     out.set_item("robot_radius", radius)?;
     out.set_item("order", order)?;
     out.set_item("distance", distance)?;
@@ -44,7 +76,7 @@ pub fn plan_tour<'py>(
 pub fn order_tour(
     py: Python<'_>,
     points: PyReadonlyArray2<'_, f64>,
-    settings: &Bound<'_, PyDict>,
+    settings: &Bound<'_, PyAny>,
 ) -> PyResult<Vec<usize>> {
     let pts = array_to_points(&points);
     let parsed = tour_settings(py, settings)?;
@@ -59,7 +91,7 @@ pub fn order_tour(
 pub fn order_matrix(
     py: Python<'_>,
     distances: PyReadonlyArray2<'_, f64>,
-    settings: &Bound<'_, PyDict>,
+    settings: &Bound<'_, PyAny>,
 ) -> PyResult<Vec<usize>> {
     let view = distances.as_array();
     let n = view.nrows();
@@ -82,7 +114,7 @@ pub fn plan_fleet<'py>(
     goals: PyReadonlyArray2<'_, i64>,
     starts: PyReadonlyArray2<'_, i64>,
     robots: usize,
-    settings: &Bound<'py, PyDict>,
+    settings: &Bound<'py, PyAny>,
     assigned: Option<Vec<Vec<usize>>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let m = model.inner.clone();
@@ -108,7 +140,7 @@ pub fn plan_fleet<'py>(
         };
         Ok((plan_fleet_tours(&problem, stop)?, problem.starts().to_vec(), problem.radius()))
     })?;
-    let out = plan_to_dict(py, &plan)?;
+    let out = plan_with(py, &plan, robot)?;
     out.set_item("starts", crate::convert::cells_to_array(py, &starts)?)?;
     out.set_item("robot_radius", radius)?;
     out.set_item("order", order)?;

@@ -15,16 +15,27 @@ use crate::convert::{array_to_cells, array_to_points, points_to_array};
 
 /// A plan as a dict with the plan file's keys (numpy paths).
 pub fn plan_to_dict<'py>(py: Python<'py>, plan: &TourPlan) -> PyResult<Bound<'py, PyDict>> {
+    let out = plan_with(py, plan, |py, r| Ok(robot_to_dict(py, r)?.into_any()))?;
+    out.set_item("goals", crate::convert::cells_to_array(py, &plan.goals)?)?;
+    Ok(out)
+}
+
+/// The plan's keys with each robot as `robot` makes it (a dict, or the API's `RobotPlan`), without
+/// `goals` (the caller's own array).
+pub fn plan_with<'py>(
+    py: Python<'py>,
+    plan: &TourPlan,
+    robot: impl Fn(Python<'py>, &RobotPlan) -> PyResult<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
     out.set_item("status", plan.status.name())?;
     out.set_item("stopped", plan.stopped.map(Stop::name))?;
     out.set_item("unvisited_goals", plan.unvisited.clone())?;
     out.set_item("handed_over", plan.handed_over.clone())?;
-    out.set_item("goals", crate::convert::cells_to_array(py, &plan.goals)?)?;
     out.set_item("length", plan.length)?;
     let robots = PyList::empty(py);
     for r in &plan.robots {
-        robots.append(robot_to_dict(py, r)?)?;
+        robots.append(robot(py, r)?)?;
     }
     out.set_item("robots", robots)?;
     let t = PyDict::new(py);

@@ -53,13 +53,59 @@ fn error(py: Python<'_>, d: &Bound<'_, PyDict>, err: &multigoal_core::PlanError)
     e
 }
 
-/// Tour settings from the dict; missing keys take the defaults of the options table.
-pub fn tour_settings(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<TourSettings> {
+/// Settings parsed once from an options dict and kept: the API converts the options of a call
+/// once and passes this object to every later call with the same options.
+#[pyclass(name = "Settings", module = "multigoal._core", frozen)]
+pub struct PySettings {
+    tour: TourSettings,
+    fleet: FleetSettings,
+}
+
+#[pymethods]
+impl PySettings {
+    /// The tour and fleet settings of the dict (missing keys take the table's defaults).
+    #[new]
+    fn new(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<Self> {
+        let given = pairs(d)?;
+        let tour = TourSettings::from_options(&given).map_err(|e| error(py, d, &e))?;
+        let fleet = FleetSettings::from_options(&given).map_err(|e| error(py, d, &e))?;
+        Ok(Self { tour, fleet })
+    }
+
+    /// The goal ordering of a single robot's tour.
+    #[getter]
+    fn order(&self) -> &'static str {
+        self.tour.order.name()
+    }
+
+    /// The distance the ordering of a single robot's tour minimises.
+    #[getter]
+    fn distance(&self) -> &'static str {
+        self.tour.distance.name()
+    }
+
+    /// The robot radius a fleet of these settings has at `clearance`.
+    fn robot_radius(&self, clearance: f64) -> f64 {
+        self.fleet.radius_at(clearance)
+    }
+}
+
+/// Tour settings from a [`PySettings`] or an options dict (missing keys take the defaults of
+/// the options table).
+pub fn tour_settings(py: Python<'_>, s: &Bound<'_, PyAny>) -> PyResult<TourSettings> {
+    if let Ok(parsed) = s.cast::<PySettings>() {
+        return Ok(parsed.get().tour);
+    }
+    let d = s.cast::<PyDict>()?;
     TourSettings::from_options(&pairs(d)?).map_err(|e| error(py, d, &e))
 }
 
 /// Fleet settings: the tour settings plus `mode`, `objective`, `open`, `robot_radius`.
-pub fn fleet_settings(py: Python<'_>, d: &Bound<'_, PyDict>) -> PyResult<FleetSettings> {
+pub fn fleet_settings(py: Python<'_>, s: &Bound<'_, PyAny>) -> PyResult<FleetSettings> {
+    if let Ok(parsed) = s.cast::<PySettings>() {
+        return Ok(parsed.get().fleet);
+    }
+    let d = s.cast::<PyDict>()?;
     FleetSettings::from_options(&pairs(d)?).map_err(|e| error(py, d, &e))
 }
 

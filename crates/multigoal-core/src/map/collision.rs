@@ -10,7 +10,7 @@
 //! blocked squares) and does not pass through a *pinch point*, the corner where two diagonally
 //! adjacent blocked squares meet while the other two cells there are free (not a passage).
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 
 use rayon::prelude::*;
 
@@ -33,6 +33,8 @@ pub struct CollisionModel {
     clearance: f64,
     cell_free: Vec<bool>,
     moves: Vec<u8>,
+    /// Component labels and sizes, computed on first use (`map::components`).
+    components: OnceLock<(Vec<u32>, Vec<usize>)>,
 }
 
 impl CollisionModel {
@@ -58,7 +60,7 @@ impl CollisionModel {
             });
         }
         let cells = grid.cell_count();
-        let mut model = Self { grid, clearance, cell_free: Vec::new(), moves: Vec::new() };
+        let mut model = Self { grid, clearance, cell_free: Vec::new(), moves: Vec::new(), components: OnceLock::new() };
         model.cell_free =
             (0..cells).into_par_iter().map(|i| model.is_free_point(model.grid.cell(i).centre())).collect();
         model.moves = (0..cells).into_par_iter().map(|i| model.move_mask(i)).collect();
@@ -88,6 +90,12 @@ impl CollisionModel {
     /// The shared grid handle.
     pub fn grid_arc(&self) -> &Arc<OccupancyGrid> {
         &self.grid
+    }
+
+    /// The slot of the model's connected components, filled once on first use by
+    /// `map::components::components`: every later problem on this model reuses them.
+    pub fn components_slot(&self) -> &OnceLock<(Vec<u32>, Vec<usize>)> {
+        &self.components
     }
 
     /// The clearance in cells.
@@ -262,7 +270,13 @@ mod tests {
                 return false;
             }
         }
-        let model = CollisionModel { grid: Arc::new(grid.clone()), clearance: c, cell_free: vec![], moves: vec![] };
+        let model = CollisionModel {
+            grid: Arc::new(grid.clone()),
+            clearance: c,
+            cell_free: vec![],
+            moves: vec![],
+            components: OnceLock::new(),
+        };
         for i in 0..grid.cell_count() {
             let cell = grid.cell(i);
             if !grid.is_blocked(cell.x, cell.y) {

@@ -7,11 +7,17 @@ use crate::map::collision::CollisionModel;
 /// Label of cells that are not free.
 pub const NOT_FREE: u32 = u32::MAX;
 
-/// Component labels of all cells (row-major) and the size of each component.
+/// Component labels of all cells (row-major) and the size of each component, computed once per
+/// model and kept with it (every problem checks its goals against them).
+pub fn components(model: &CollisionModel) -> &(Vec<u32>, Vec<usize>) {
+    model.components_slot().get_or_init(|| label_components(model))
+}
+
+/// Labels the components by a breadth-first flood.
 ///
 /// Moves are symmetric (a free segment is free both ways), so the move graph is undirected and
 /// a breadth-first flood labels it exactly.
-pub fn components(model: &CollisionModel) -> (Vec<u32>, Vec<usize>) {
+fn label_components(model: &CollisionModel) -> (Vec<u32>, Vec<usize>) {
     let grid = model.grid();
     let mut label = vec![NOT_FREE; grid.cell_count()];
     let mut sizes = Vec::new();

@@ -256,3 +256,56 @@ impl PointQuery {
         &self.settings
     }
 }
+
+/// Many point-to-point queries on one model with one set of settings, every end checked.
+#[derive(Debug, Clone)]
+pub struct PointQueries {
+    model: Arc<CollisionModel>,
+    pairs: Vec<(Cell, Cell)>,
+    settings: TourSettings,
+}
+
+/// What is wrong with a batch: the error [`PointQuery::new`] gives its first invalid pair, and
+/// that pair's index (`None` for an invalid setting).
+#[derive(Debug, Clone, PartialEq)]
+pub struct QueryError {
+    /// Index of the pair in the batch.
+    pub index: Option<usize>,
+    /// What is wrong with it.
+    pub error: PlanError,
+}
+
+impl PointQueries {
+    /// Checks the settings and both ends of every pair, in order.
+    ///
+    /// # Errors
+    /// The first invalid setting, or the first pair with an invalid start or goal.
+    pub fn new(
+        model: Arc<CollisionModel>,
+        pairs: Vec<(Cell, Cell)>,
+        settings: TourSettings,
+    ) -> std::result::Result<Self, Box<QueryError>> {
+        settings.validate().map_err(|error| Box::new(QueryError { index: None, error }))?;
+        for (index, &(start, goal)) in pairs.iter().enumerate() {
+            validate_point(&model, "start", start)
+                .and_then(|()| validate_point(&model, "goal", goal))
+                .map_err(|error| Box::new(QueryError { index: Some(index), error }))?;
+        }
+        Ok(Self { model, pairs, settings })
+    }
+
+    /// The collision model.
+    pub fn model(&self) -> &CollisionModel {
+        &self.model
+    }
+
+    /// The pairs (start, goal), as given.
+    pub fn pairs(&self) -> &[(Cell, Cell)] {
+        &self.pairs
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &TourSettings {
+        &self.settings
+    }
+}
