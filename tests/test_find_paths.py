@@ -45,7 +45,7 @@ def test_find_paths_equal_find_path_one_by_one_on_a_random_grid(options):
     results = multigoal.find_paths(grid, pairs, **options)
     assert len(results) == len(pairs)
     statuses = set()
-    for row, got in zip(pairs.tolist(), results):
+    for row, got in zip(pairs.tolist(), results, strict=True):
         _same(got, multigoal.find_path(grid, row[:2], row[2:], **options))
         statuses.add(str(got.status))
     assert "ok" in statuses
@@ -55,7 +55,7 @@ def test_find_paths_on_a_movingai_map():
     grid = multigoal.OccupancyGrid.load(shared_file("movingai", "maps", "den312d.map"))
     pairs = _free_pairs(grid, 80, seed=5)
     results = multigoal.find_paths(grid, pairs)
-    for row, got in zip(pairs.tolist(), results):
+    for row, got in zip(pairs.tolist(), results, strict=True):
         _same(got, multigoal.find_path(grid, tuple(row[:2]), tuple(row[2:])))
 
 
@@ -63,7 +63,7 @@ def test_pairs_as_a_list_of_start_goal_pairs_and_as_rows(corridor):
     as_pairs = multigoal.find_paths(corridor, [((0, 0), (8, 4)), ((0, 0), (2, 0))])
     as_rows = multigoal.find_paths(corridor, [[0, 0, 8, 4], [0, 0, 2, 0]])
     as_floats = multigoal.find_paths(corridor, np.array([[0.0, 0, 8, 4], [0, 0, 2, 0]]))
-    for a, b, c in zip(as_pairs, as_rows, as_floats):
+    for a, b, c in zip(as_pairs, as_rows, as_floats, strict=True):
         _same(a, b)
         _same(a, c)
     assert [r.length for r in as_pairs] == [multigoal.find_path(corridor, (0, 0), (8, 4)).length, 2.0]
@@ -170,7 +170,7 @@ def test_plans_built_by_the_core_equal_the_plan_file_reader(arena, options):
         assert set(vars(robot)) == {f.name for f in dataclasses.fields(RobotPlan)}
         again = RobotPlan.from_dict(robot.to_dict())
         assert again.to_dict() == robot.to_dict()
-        for seg, seg_again in zip(robot.segments, again.segments):
+        for seg, seg_again in zip(robot.segments, again.segments, strict=True):
             assert set(vars(seg)) == {f.name for f in dataclasses.fields(type(seg))}
             assert type(seg.status) is type(seg_again.status) and seg.status == seg_again.status
             assert type(seg.from_[0]) is float and seg.path.dtype == np.float64 and seg.path.flags.c_contiguous

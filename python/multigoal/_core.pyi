@@ -10,8 +10,8 @@ import numpy.typing as npt
 from multigoal.api import PathResult
 
 __all__ = ["CollisionModel", "DEFAULT_MAX_CELLS", "Grid", "REASONS", "Settings", "check_fleet", "check_options",
-           "echo_plan", "check_plan", "find_path", "find_paths", "options", "order_matrix", "order_tour", "plan_fleet", "plan_tour",
-           "random_goals", "CONTROLLERS", "EPUCK", "execute", "fleet_dependencies"]
+           "echo_plan", "check_plan", "find_path", "find_paths", "options", "order_matrix", "order_tour", "plan_fleet",
+           "plan_tour", "random_goals", "CONTROLLERS", "EPUCK", "execute", "fleet_dependencies"]
 
 DEFAULT_MAX_CELLS: Final[int]
 REASONS: Final[list[str]]

@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from contextlib import AbstractContextManager, nullcontext
+from contextlib import AbstractContextManager, nullcontext, suppress
 from dataclasses import dataclass
 from os import PathLike
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -17,7 +17,7 @@ from .io.limits import DEFAULT_LIMITS
 from .options import (OPTIONS, Distance, Enhance, Fallback, FleetMethod, GoalsFrame, Mode, Objective, Order, Planner,
                       Potential, choices)
 from .options import default as _d
-from .plan import MapInfo, Plan, PlanStatus, RobotPlan, SegmentStatus, Stop
+from .plan import MapInfo, Plan, PlanStatus, SegmentStatus, Stop
 from .world import GOALS_FRAMES, WorldInputs, clearance_of, world_inputs
 
 __all__ = ["DISTANCES", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "MODES", "OBJECTIVES", "ORDERS", "PLANNERS",
@@ -87,10 +87,8 @@ _CACHE_LIMIT = 512
 def _remember(cache: dict[Any, Any], key: Any, value: Any) -> None:
     if len(cache) >= _CACHE_LIMIT:
         cache.clear()
-    try:
+    with suppress(TypeError):  # an unhashable option value: converted on every call
         cache[key] = value
-    except TypeError:  # an unhashable option value: converted on every call
-        pass
 
 
 def _lookup(cache: dict[Any, Any], key: Any) -> Any:
@@ -104,10 +102,13 @@ _object_new = object.__new__
 _object_set = object.__setattr__
 
 
-def _instance(cls: type, fields: dict[str, Any]) -> Any:
+_T = TypeVar("_T")
+
+
+def _instance(cls: type[_T], fields: dict[str, Any]) -> _T:
     """An instance of the dataclass ``cls`` with ``fields`` (every field, already of its type),
     made without running ``__init__``: the hot path of :func:`plan` builds its results so."""
-    obj = _object_new(cls)
+    obj: _T = _object_new(cls)
     _object_set(obj, "__dict__", fields)
     return obj
 
@@ -366,11 +367,10 @@ _EXACT = 2**53
 
 
 def _cell(name: str, value: Any) -> tuple[int, int]:
-    if type(value) is tuple or type(value) is list:
-        if len(value) == 2:
-            x, y = value
-            if type(x) is int and type(y) is int and -_EXACT < x < _EXACT and -_EXACT < y < _EXACT:
-                return x, y
+    if (type(value) is tuple or type(value) is list) and len(value) == 2:
+        x, y = value
+        if type(x) is int and type(y) is int and -_EXACT < x < _EXACT and -_EXACT < y < _EXACT:
+            return x, y
     from .io._files import describe
 
     try:
@@ -391,18 +391,15 @@ def _cell(name: str, value: Any) -> tuple[int, int]:
 _POINT_SETTINGS: dict[Any, tuple[float, _core.Settings]] = {}
 
 
-def _point_settings(planner: Any, enhance: Any, clearance: Any, potential: Any, potential_weight: Any,
-                    fallback: Any, exact_time_limit_ms: Any, time_limit: Any) -> tuple[float, _core.Settings]:
-    """The clearance and the settings of a point query, converted once per options."""
-    key = (planner, enhance, clearance, potential, potential_weight, fallback, exact_time_limit_ms, time_limit,
-           type(clearance), type(potential_weight), type(exact_time_limit_ms), type(time_limit))
-    cached = _lookup(_POINT_SETTINGS, key)
-    if cached is None:
-        settings = _options(planner=planner, enhance=enhance, clearance=clearance, potential=potential,
-                            potential_weight=potential_weight, fallback=fallback,
-                            exact_time_limit_ms=exact_time_limit_ms, time_limit=time_limit)
-        cached = (settings["clearance"], _core.Settings(settings))
-        _remember(_POINT_SETTINGS, key, cached)
+def _point_settings(key: tuple[Any, ...]) -> tuple[float, _core.Settings]:
+    """The clearance and the settings of a point query's options ``key`` (as :func:`find_path`
+    builds it: the eight options, then the types of the numeric ones), converted and kept."""
+    planner, enhance, clearance, potential, potential_weight, fallback, exact_time_limit_ms, time_limit = key[:8]
+    settings = _options(planner=planner, enhance=enhance, clearance=clearance, potential=potential,
+                        potential_weight=potential_weight, fallback=fallback, exact_time_limit_ms=exact_time_limit_ms,
+                        time_limit=time_limit)
+    cached = (settings["clearance"], _core.Settings(settings))
+    _remember(_POINT_SETTINGS, key, cached)
     return cached
 
 
@@ -417,9 +414,10 @@ def find_path(grid: OccupancyGrid | str | PathLike[str], start: Any, goal: Any, 
     :raises InvalidParameterError: for an unknown method name.
     """
     g = grid if isinstance(grid, OccupancyGrid) else OccupancyGrid.load(grid)
-    clear, settings = _point_settings(planner, enhance, clearance, potential, potential_weight, fallback,
-                                      exact_time_limit_ms, time_limit)
-    return _core.find_path(g.model(clear), _cell("start", start), _cell("goal", goal), settings)
+    key = (planner, enhance, clearance, potential, potential_weight, fallback, exact_time_limit_ms, time_limit,
+           type(clearance), type(potential_weight), type(exact_time_limit_ms), type(time_limit))
+    cached = _lookup(_POINT_SETTINGS, key) or _point_settings(key)
+    return _core.find_path(g.model(cached[0]), _cell("start", start), _cell("goal", goal), cached[1])
 
 
 def find_paths(grid: OccupancyGrid | str | PathLike[str], pairs: Any, *, planner: Planner = "astar",
@@ -444,8 +442,9 @@ def find_paths(grid: OccupancyGrid | str | PathLike[str], pairs: Any, *, planner
         holds its index.
     """
     g = grid if isinstance(grid, OccupancyGrid) else OccupancyGrid.load(grid)
-    clear, settings = _point_settings(planner, enhance, clearance, potential, potential_weight, fallback,
-                                      exact_time_limit_ms, time_limit)
+    key = (planner, enhance, clearance, potential, potential_weight, fallback, exact_time_limit_ms, time_limit,
+           type(clearance), type(potential_weight), type(exact_time_limit_ms), type(time_limit))
+    clear, settings = _lookup(_POINT_SETTINGS, key) or _point_settings(key)
     return _core.find_paths(g.model(clear), _pair_array(pairs), settings)
 
 

@@ -8,6 +8,7 @@ use multigoal_core::solution::{Failure, PlanStatus, RobotPlan, Segment, SegmentS
 use multigoal_core::termination::Stop;
 use numpy::{PyArrayMethods, PyReadonlyArray2};
 use pyo3::exceptions::PyValueError;
+use pyo3::intern;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -28,23 +29,23 @@ pub fn plan_with<'py>(
     robot: impl Fn(Python<'py>, &RobotPlan) -> PyResult<Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
-    out.set_item("status", plan.status.name())?;
-    out.set_item("stopped", plan.stopped.map(Stop::name))?;
-    out.set_item("unvisited_goals", plan.unvisited.clone())?;
-    out.set_item("handed_over", plan.handed_over.clone())?;
-    out.set_item("length", plan.length)?;
+    out.set_item(intern!(py, "status"), plan.status.name())?;
+    out.set_item(intern!(py, "stopped"), plan.stopped.map(Stop::name))?;
+    out.set_item(intern!(py, "unvisited_goals"), plan.unvisited.clone())?;
+    out.set_item(intern!(py, "handed_over"), plan.handed_over.clone())?;
+    out.set_item(intern!(py, "length"), plan.length)?;
     let robots = PyList::empty(py);
     for r in &plan.robots {
         robots.append(robot(py, r)?)?;
     }
-    out.set_item("robots", robots)?;
+    out.set_item(intern!(py, "robots"), robots)?;
     let t = PyDict::new(py);
-    t.set_item("distances", plan.timings.distances_ms)?;
-    t.set_item("order", plan.timings.order_ms)?;
-    t.set_item("paths", plan.timings.paths_ms)?;
-    t.set_item("enhance", plan.timings.enhance_ms)?;
-    t.set_item("total", plan.timings.total_ms)?;
-    out.set_item("timings_ms", t)?;
+    t.set_item(intern!(py, "distances"), plan.timings.distances_ms)?;
+    t.set_item(intern!(py, "order"), plan.timings.order_ms)?;
+    t.set_item(intern!(py, "paths"), plan.timings.paths_ms)?;
+    t.set_item(intern!(py, "enhance"), plan.timings.enhance_ms)?;
+    t.set_item(intern!(py, "total"), plan.timings.total_ms)?;
+    out.set_item(intern!(py, "timings_ms"), t)?;
     Ok(out)
 }
 

@@ -6,7 +6,7 @@ use multigoal_core::solution::{Failure, RobotPlan, Segment, SegmentStatus};
 use numpy::PyArrayMethods;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
-use pyo3::types::{PyDict, PyList, PyType};
+use pyo3::types::{PyDict, PyList, PyString, PyType};
 use pyo3::{intern, Py};
 
 use crate::convert::points_to_array;
@@ -55,6 +55,25 @@ impl Classes {
         Ok(object)
     }
 
+    /// The planner's name (one string object per name, not one per segment).
+    fn planner<'py>(py: Python<'py>, name: &str) -> Bound<'py, PyString> {
+        match name {
+            "astar" => intern!(py, "astar").clone(),
+            "bnm" => intern!(py, "bnm").clone(),
+            "theta" => intern!(py, "theta").clone(),
+            "exact" => intern!(py, "exact").clone(),
+            other => PyString::new(py, other),
+        }
+    }
+
+    fn message<'py>(py: Python<'py>, text: &str) -> Bound<'py, PyString> {
+        if text.is_empty() {
+            intern!(py, "").clone()
+        } else {
+            PyString::new(py, text)
+        }
+    }
+
     fn status(&self, py: Python<'_>, status: SegmentStatus) -> Py<PyAny> {
         let k = match status {
             SegmentStatus::Ok => 0,
@@ -85,8 +104,8 @@ pub fn path_result<'py>(py: Python<'py>, s: &Segment) -> PyResult<Bound<'py, PyA
     d.set_item(intern!(py, "path"), path_array(py, &s.path)?)?;
     let failed = s.status == SegmentStatus::Failed;
     d.set_item(intern!(py, "length"), if failed { f64::NAN } else { s.length })?;
-    d.set_item(intern!(py, "planner"), &s.planner)?;
-    d.set_item(intern!(py, "message"), &s.message)?;
+    d.set_item(intern!(py, "planner"), Classes::planner(py, &s.planner))?;
+    d.set_item(intern!(py, "message"), Classes::message(py, &s.message))?;
     d.set_item(intern!(py, "initial_path"), initial(py, s)?)?;
     d.set_item(intern!(py, "optimal_length"), s.optimal_length)?;
     d.set_item(intern!(py, "reason"), s.failure.as_ref().map(Failure::code))?;
@@ -99,11 +118,11 @@ fn segment<'py>(py: Python<'py>, c: &Classes, s: &Segment) -> PyResult<Bound<'py
     d.set_item(intern!(py, "from_"), (s.from.x, s.from.y))?;
     d.set_item(intern!(py, "to"), (s.to.x, s.to.y))?;
     d.set_item(intern!(py, "to_goal"), s.to_goal)?;
-    d.set_item(intern!(py, "planner"), &s.planner)?;
+    d.set_item(intern!(py, "planner"), Classes::planner(py, &s.planner))?;
     d.set_item(intern!(py, "status"), c.status(py, s.status))?;
     d.set_item(intern!(py, "path"), path_array(py, &s.path)?)?;
     d.set_item(intern!(py, "length"), s.length)?;
-    d.set_item(intern!(py, "message"), &s.message)?;
+    d.set_item(intern!(py, "message"), Classes::message(py, &s.message))?;
     d.set_item(intern!(py, "initial_path"), initial(py, s)?)?;
     d.set_item(intern!(py, "optimal_length"), s.optimal_length)?;
     d.set_item(intern!(py, "reason"), s.failure.as_ref().map(Failure::code))?;
