@@ -1,13 +1,14 @@
 """Type stubs of the native module ``multigoal._core`` (the PyO3 binding). Checked against the
 module by ``tests/test_core_boundary.py`` (mypy's stubtest)."""
 
-from typing import Any, Final, final
+from typing import Any, Final, final, overload
 
 
 import numpy as np
 import numpy.typing as npt
 
 from multigoal.api import PathResult
+from multigoal.plan import MapInfo, Plan
 
 __all__ = ["CollisionModel", "DEFAULT_MAX_CELLS", "Grid", "REASONS", "Settings", "check_fleet", "check_options",
            "echo_plan", "check_plan", "find_path", "find_paths", "options", "order_matrix", "order_tour", "plan_fleet",
@@ -55,8 +56,12 @@ def find_path(model: CollisionModel, start: tuple[int, int], goal: tuple[int, in
 def find_paths(model: CollisionModel, pairs: npt.NDArray[np.int64],
                settings: Settings | dict[str, Any]) -> list[PathResult]: ...
 def random_goals(model: CollisionModel, count: int, seed: int) -> npt.NDArray[np.int64]: ...
-def plan_tour(model: CollisionModel, goals: npt.NDArray[np.int64],
-              settings: Settings | dict[str, Any]) -> dict[str, Any]: ...
+@overload
+def plan_tour(model: CollisionModel, goals: npt.NDArray[np.int64], settings: Settings | dict[str, Any],
+              plan: None = None) -> dict[str, Any]: ...
+@overload
+def plan_tour(model: CollisionModel, goals: npt.NDArray[np.int64], settings: Settings | dict[str, Any],
+              plan: tuple[MapInfo, dict[str, Any]]) -> Plan: ...
 def plan_fleet(model: CollisionModel, goals: npt.NDArray[np.int64], starts: npt.NDArray[np.int64], robots: int,
                settings: Settings | dict[str, Any], assigned: list[list[int]] | None = None) -> dict[str, Any]: ...
 def order_tour(points: npt.NDArray[np.float64], settings: Settings | dict[str, Any]) -> list[int]: ...

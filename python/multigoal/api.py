@@ -205,8 +205,7 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
             g = grid if isinstance(grid, OccupancyGrid) else OccupancyGrid.load(grid)
             pts = _goal_array(goals)
             clear, core, recorded = cached
-            raw = _core.plan_tour(g.model(clear), pts, core)
-            return _plan_from_core(g, pts, dict(recorded), raw)
+            return _core.plan_tour(g.model(clear), pts, core, (_map_info(g), dict(recorded)))
     else:
         key = None
     g = _as_grid(grid)
@@ -238,8 +237,7 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
         if key is not None:
             _remember(_TOURS, key, (settings["clearance"], core, dict(recorded)))
         with _naming_metres(world):
-            raw = _core.plan_tour(model, pts, core)
-        return _plan_from_core(g, pts, recorded, raw)
+            return _core.plan_tour(model, pts, core, (_map_info(g), recorded))
     first = as_goals(starts, what="starts file") if starts is not None else np.zeros((0, 2), dtype=np.int64)
     first = np.ascontiguousarray(first, dtype=np.int64).reshape(-1, 2)
     if starts is not None and settings["robots"] not in (1, len(first)):
@@ -327,16 +325,22 @@ _PLAN_STATUS = {str(v): v for v in PlanStatus}
 _STOPS: dict[Any, Stop | None] = {None: None, **{str(v): v for v in Stop}}
 
 
-def _plan_from_core(grid: OccupancyGrid, goals: np.ndarray, settings: dict[str, Any], raw: dict[str, Any]) -> Plan:
-    """The core's plan (the plan file's keys; its robots are :class:`RobotPlan` objects made
-    by the core, equal to the plan file reader's, as a test checks) as a :class:`Plan`."""
+def _map_info(grid: OccupancyGrid) -> MapInfo:
+    """The plan's record of the map."""
     height, width = grid.blocked.shape
-    info = _instance(MapInfo, {"source": grid.source, "width": width, "height": height,
+    return _instance(MapInfo, {"source": grid.source, "width": width, "height": height,
                                "resolution": grid.resolution, "origin": grid.origin})
-    return _instance(Plan, {"map": info, "settings": settings, "goals": goals, "status": _PLAN_STATUS[raw["status"]],
-                            "length": raw["length"], "robots": raw["robots"], "timings_ms": raw["timings_ms"],
-                            "stopped": _STOPS[raw["stopped"]], "unvisited_goals": raw["unvisited_goals"],
-                            "handed_over": raw["handed_over"], "execution": None})
+
+
+def _plan_from_core(grid: OccupancyGrid, goals: np.ndarray, settings: dict[str, Any], raw: dict[str, Any]) -> Plan:
+    """The core's plan of a fleet (the plan file's keys; its robots are :class:`RobotPlan`
+    objects made by the core, equal to the plan file reader's, as a test checks) as a
+    :class:`Plan`. Single robots get their :class:`Plan` from the core directly."""
+    return _instance(Plan, {"map": _map_info(grid), "settings": settings, "goals": goals,
+                            "status": _PLAN_STATUS[raw["status"]], "length": raw["length"], "robots": raw["robots"],
+                            "timings_ms": raw["timings_ms"], "stopped": _STOPS[raw["stopped"]],
+                            "unvisited_goals": raw["unvisited_goals"], "handed_over": raw["handed_over"],
+                            "execution": None})
 
 
 @dataclass(frozen=True)

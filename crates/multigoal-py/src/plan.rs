@@ -42,32 +42,39 @@ fn quick(settings: &TourSettings, cells: usize, goals: usize) -> bool {
 }
 
 /// Plans a closed single-robot tour through `goals` ((n, 2) int64) with the settings (a
-/// `Settings` or an options dict); the robots of the plan are `multigoal.RobotPlan`s.
+/// `Settings` or an options dict). Without `plan`, a dict of the plan file's keys whose robots
+/// are `multigoal.RobotPlan`s; with `plan` = `(map_info, recorded_settings)`, the
+/// `multigoal.Plan` itself (its `goals` the `goals` given).
 #[pyfunction]
+#[pyo3(signature = (model, goals, settings, plan = None))]
 pub fn plan_tour<'py>(
     py: Python<'py>,
     model: &PyCollisionModel,
-    goals: PyReadonlyArray2<'_, i64>,
+    goals: PyReadonlyArray2<'py, i64>,
     settings: &Bound<'py, PyAny>,
-) -> PyResult<Bound<'py, PyDict>> {
+    plan: Option<(Bound<'py, PyAny>, Bound<'py, PyAny>)>,
+) -> PyResult<Bound<'py, PyAny>> {
     let m = model.inner.clone();
     let cells = array_to_cells(&goals);
     let parsed = tour_settings(py, settings)?;
     // the radius a fleet of this robot would have, recorded in the plan's settings
     let radius = fleet_settings(py, settings)?.radius_at(m.clearance());
     let (order, distance) = (parsed.order.name(), parsed.distance.name());
-    let plan = if quick(&parsed, m.grid().cell_count(), cells.len()) {
+    let tour = if quick(&parsed, m.grid().cell_count(), cells.len()) {
         run(py, move || {
             core_plan_tour(&TourProblem::new(m, cells, parsed)?, &Termination::within_seconds(parsed.time_limit))
         })?
     } else {
         run_stoppable(py, parsed.time_limit, move |stop| core_plan_tour(&TourProblem::new(m, cells, parsed)?, stop))?
     };
-    let out = plan_with(py, &plan, robot)?;
+    if let Some((info, recorded)) = plan {
+        return crate::results::plan(py, &tour, info, recorded, goals.as_any().clone());
+    }
+    let out = plan_with(py, &tour, robot)?;
     out.set_item("robot_radius", radius)?;
     out.set_item("order", order)?;
     out.set_item("distance", distance)?;
-    Ok(out)
+    Ok(out.into_any())
 }
 
 /// A closed tour from point 0 over `points` ((n, 2) float64) on straight-line distances,

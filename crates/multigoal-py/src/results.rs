@@ -2,7 +2,8 @@
 //! field, without a dict in between and without running their Python `__init__`: the values
 //! are the ones the readers of the dicts of `plan_dict` give (a test compares the two).
 
-use multigoal_core::solution::{Failure, RobotPlan, Segment, SegmentStatus};
+use multigoal_core::solution::{Failure, PlanStatus, RobotPlan, Segment, SegmentStatus, TourPlan};
+use multigoal_core::termination::Stop;
 use numpy::PyArrayMethods;
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
@@ -18,8 +19,13 @@ struct Classes {
     path_result: Py<PyType>,
     segment: Py<PyType>,
     robot: Py<PyType>,
+    plan: Py<PyType>,
     /// `SegmentStatus` members: ok, fallback, failed.
     statuses: [Py<PyAny>; 3],
+    /// `PlanStatus` members: ok, partial, failed.
+    plan_statuses: [Py<PyAny>; 3],
+    /// `Stop` members: time_limit, cancelled.
+    stops: [Py<PyAny>; 2],
 }
 
 static CLASSES: PyOnceLock<Classes> = PyOnceLock::new();
@@ -30,13 +36,20 @@ fn classes(py: Python<'_>) -> PyResult<&Classes> {
         let plan = py.import("multigoal.plan")?;
         let status = plan.getattr("SegmentStatus")?;
         let member = |name: &str| status.getattr(name).map(Bound::unbind);
+        let plan_status = plan.getattr("PlanStatus")?;
+        let plan_member = |name: &str| plan_status.getattr(name).map(Bound::unbind);
+        let stop = plan.getattr("Stop")?;
+        let stop_member = |name: &str| stop.getattr(name).map(Bound::unbind);
         Ok::<_, PyErr>(Classes {
             new: object.getattr("__new__")?.unbind(),
             set: object.getattr("__setattr__")?.unbind(),
             path_result: py.import("multigoal.api")?.getattr("PathResult")?.cast_into()?.unbind(),
             segment: plan.getattr("Segment")?.cast_into()?.unbind(),
             robot: plan.getattr("RobotPlan")?.cast_into()?.unbind(),
+            plan: plan.getattr("Plan")?.cast_into()?.unbind(),
             statuses: [member("OK")?, member("FALLBACK")?, member("FAILED")?],
+            plan_statuses: [plan_member("OK")?, plan_member("PARTIAL")?, plan_member("FAILED")?],
+            stops: [stop_member("TIME_LIMIT")?, stop_member("CANCELLED")?],
         })
     })
 }
@@ -153,4 +166,48 @@ pub fn robot<'py>(py: Python<'py>, r: &RobotPlan) -> PyResult<Bound<'py, PyAny>>
     d.set_item(intern!(py, "headings"), py.None())?;
     d.set_item(intern!(py, "dependencies"), py.None())?;
     c.instance(py, &c.robot, d)
+}
+
+/// A single robot's tour as `multigoal.Plan`, with the caller's `map` (`MapInfo`), `settings`
+/// (the recorded settings dict) and `goals` (the array the tour was planned through).
+pub fn plan<'py>(
+    py: Python<'py>,
+    tour: &TourPlan,
+    map: Bound<'py, PyAny>,
+    settings: Bound<'py, PyAny>,
+    goals: Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let c = classes(py)?;
+    let robots = PyList::empty(py);
+    for r in &tour.robots {
+        robots.append(robot(py, r)?)?;
+    }
+    let d = PyDict::new(py);
+    d.set_item(intern!(py, "map"), map)?;
+    d.set_item(intern!(py, "settings"), settings)?;
+    d.set_item(intern!(py, "goals"), goals)?;
+    let status = match tour.status {
+        PlanStatus::Ok => 0,
+        PlanStatus::Partial => 1,
+        PlanStatus::Failed => 2,
+    };
+    d.set_item(intern!(py, "status"), c.plan_statuses[status].bind(py))?;
+    d.set_item(intern!(py, "length"), tour.length)?;
+    d.set_item(intern!(py, "robots"), robots)?;
+    let t = PyDict::new(py);
+    t.set_item(intern!(py, "distances"), tour.timings.distances_ms)?;
+    t.set_item(intern!(py, "order"), tour.timings.order_ms)?;
+    t.set_item(intern!(py, "paths"), tour.timings.paths_ms)?;
+    t.set_item(intern!(py, "enhance"), tour.timings.enhance_ms)?;
+    t.set_item(intern!(py, "total"), tour.timings.total_ms)?;
+    d.set_item(intern!(py, "timings_ms"), t)?;
+    let stopped = tour.stopped.map(|s| match s {
+        Stop::TimeLimit => c.stops[0].bind(py),
+        Stop::Cancelled => c.stops[1].bind(py),
+    });
+    d.set_item(intern!(py, "stopped"), stopped)?;
+    d.set_item(intern!(py, "unvisited_goals"), tour.unvisited.clone())?;
+    d.set_item(intern!(py, "handed_over"), tour.handed_over.clone())?;
+    d.set_item(intern!(py, "execution"), py.None())?;
+    c.instance(py, &c.plan, d)
 }
