@@ -67,10 +67,15 @@ def small(calls: int, repeat: int) -> list[tuple[str, float, float, float]]:
     api = best_mean_us(lambda: multigoal.find_path(grid, (0, 0), (9, 9)), calls, repeat)
     rows.append(("find_path astar (0,0)-(9,9)", core, api, float("nan")))
     goals = np.array([[0, 0], [9, 9], [0, 9]], dtype=np.int64)
+    first = multigoal.plan(grid, goals)
+    info, recorded = first.map, first.settings
     for name, opts in (("plan 3 goals astar, no enhance", {"planner": "astar", "enhance": "none"}),
                        ("plan 3 goals, defaults (ga, bnm, pem)", {})):
         tour = _settings(opts)
-        core = best_mean_us(lambda t=tour: _core.plan_tour(model, goals, t), calls // 4, repeat)
+        # the native call as the API makes it: a build with Settings returns the Plan itself
+        core_call = ((lambda t=tour: _core.plan_tour(model, goals, t, (info, dict(recorded))))
+                     if hasattr(_core, "Settings") else (lambda t=tour: _core.plan_tour(model, goals, t)))
+        core = best_mean_us(core_call, calls // 4, repeat)
         api = best_mean_us(lambda o=opts: multigoal.plan(grid, goals, **o), calls // 4, repeat)
         inside = min(multigoal.plan(grid, goals, **opts).timings_ms["total"] for _ in range(200)) * 1e3
         rows.append((name, core, api, inside))

@@ -26,7 +26,15 @@ struct Classes {
     plan_statuses: [Py<PyAny>; 3],
     /// `Stop` members: time_limit, cancelled.
     stops: [Py<PyAny>; 2],
+    /// Per class, a dict of its fields (all `None`): each instance's dict starts as a copy,
+    /// sized for all of them at once.
+    fields: [Py<PyDict>; 4],
 }
+
+const PATH_RESULT: usize = 0;
+const SEGMENT: usize = 1;
+const ROBOT: usize = 2;
+const PLAN: usize = 3;
 
 static CLASSES: PyOnceLock<Classes> = PyOnceLock::new();
 
@@ -40,10 +48,26 @@ fn classes(py: Python<'_>) -> PyResult<&Classes> {
         let plan_member = |name: &str| plan_status.getattr(name).map(Bound::unbind);
         let stop = plan.getattr("Stop")?;
         let stop_member = |name: &str| stop.getattr(name).map(Bound::unbind);
+        let dataclasses = py.import("dataclasses")?;
+        let path_result = py.import("multigoal.api")?.getattr("PathResult")?;
+        let fields_of = |class: &Bound<'_, PyAny>| -> PyResult<Py<PyDict>> {
+            let d = PyDict::new(py);
+            for f in dataclasses.call_method1("fields", (class,))?.try_iter()? {
+                d.set_item(f?.getattr("name")?, py.None())?;
+            }
+            Ok(d.unbind())
+        };
+        let fields = [
+            fields_of(&path_result)?,
+            fields_of(&plan.getattr("Segment")?)?,
+            fields_of(&plan.getattr("RobotPlan")?)?,
+            fields_of(&plan.getattr("Plan")?)?,
+        ];
         Ok::<_, PyErr>(Classes {
+            fields,
             new: object.getattr("__new__")?.unbind(),
             set: object.getattr("__setattr__")?.unbind(),
-            path_result: py.import("multigoal.api")?.getattr("PathResult")?.cast_into()?.unbind(),
+            path_result: path_result.cast_into()?.unbind(),
             segment: plan.getattr("Segment")?.cast_into()?.unbind(),
             robot: plan.getattr("RobotPlan")?.cast_into()?.unbind(),
             plan: plan.getattr("Plan")?.cast_into()?.unbind(),
@@ -87,6 +111,11 @@ impl Classes {
         }
     }
 
+    /// A fresh dict of the fields of class `k` (`PATH_RESULT`, ...), each `None`.
+    fn fields<'py>(&self, py: Python<'py>, k: usize) -> PyResult<Bound<'py, PyDict>> {
+        self.fields[k].bind(py).copy()
+    }
+
     fn status(&self, py: Python<'_>, status: SegmentStatus) -> Py<PyAny> {
         let k = match status {
             SegmentStatus::Ok => 0,
@@ -112,7 +141,7 @@ fn initial<'py>(py: Python<'py>, s: &Segment) -> PyResult<Bound<'py, PyAny>> {
 /// A point query's segment as `multigoal.PathResult` (its `length` is NaN when it failed).
 pub fn path_result<'py>(py: Python<'py>, s: &Segment) -> PyResult<Bound<'py, PyAny>> {
     let c = classes(py)?;
-    let d = PyDict::new(py);
+    let d = c.fields(py, PATH_RESULT)?;
     d.set_item(intern!(py, "status"), c.status(py, s.status))?;
     d.set_item(intern!(py, "path"), path_array(py, &s.path)?)?;
     let failed = s.status == SegmentStatus::Failed;
@@ -127,7 +156,7 @@ pub fn path_result<'py>(py: Python<'py>, s: &Segment) -> PyResult<Bound<'py, PyA
 
 /// A tour's segment as `multigoal.Segment`.
 fn segment<'py>(py: Python<'py>, c: &Classes, s: &Segment) -> PyResult<Bound<'py, PyAny>> {
-    let d = PyDict::new(py);
+    let d = c.fields(py, SEGMENT)?;
     d.set_item(intern!(py, "from_"), (s.from.x, s.from.y))?;
     d.set_item(intern!(py, "to"), (s.to.x, s.to.y))?;
     d.set_item(intern!(py, "to_goal"), s.to_goal)?;
@@ -149,7 +178,7 @@ pub fn robot<'py>(py: Python<'py>, r: &RobotPlan) -> PyResult<Bound<'py, PyAny>>
     for s in &r.segments {
         segments.append(segment(py, c, s)?)?;
     }
-    let d = PyDict::new(py);
+    let d = c.fields(py, ROBOT)?;
     d.set_item(intern!(py, "id"), r.id)?;
     d.set_item(intern!(py, "start"), (r.start.x, r.start.y))?;
     d.set_item(intern!(py, "tour"), r.tour.clone())?;
@@ -182,7 +211,7 @@ pub fn plan<'py>(
     for r in &tour.robots {
         robots.append(robot(py, r)?)?;
     }
-    let d = PyDict::new(py);
+    let d = c.fields(py, PLAN)?;
     d.set_item(intern!(py, "map"), map)?;
     d.set_item(intern!(py, "settings"), settings)?;
     d.set_item(intern!(py, "goals"), goals)?;
