@@ -1,9 +1,10 @@
 //! `multigoal-astar-peer MAP REPEATS < queries`: for each query line `sx sy gx gy` (cells,
 //! x = column), the best of REPEATS runs of multigoal-core's A* (search state reused across
-//! queries, as the library does) and of the `pathfinding` crate's `astar` (a successor closure
-//! over the same grid, no corner cutting: MovingAI's rule, which is multigoal's clearance 0.5).
-//! Prints one line per query: `ours_seconds peer_seconds ours_length peer_length`.
-//! The map is parsed and the collision model built before any clock starts.
+//! queries, as the library does), of the `pathfinding` crate's `astar` (a successor closure
+//! over the same grid, no corner cutting: MovingAI's rule, which is multigoal's clearance 0.5)
+//! and of multigoal-core's jump point search. Prints one line per query:
+//! `ours_seconds peer_seconds ours_length peer_length jps_seconds jps_length`.
+//! The map is parsed, the collision model and the JPS bit rows built before any clock starts.
 
 use std::io::{BufRead, Write};
 use std::sync::Arc;
@@ -11,6 +12,7 @@ use std::time::Instant;
 
 use multigoal_core::map::collision::CollisionModel;
 use multigoal_core::segment::astar::AStar;
+use multigoal_core::segment::jps::Jps;
 use multigoal_core::termination::Termination;
 use multigoal_core::{Cell, OccupancyGrid};
 
@@ -28,6 +30,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let grid = OccupancyGrid::new(w, h, blocked.clone(), w * h)?;
     let model = CollisionModel::new(Arc::new(grid), 0.5)?;
     let mut ours = AStar::new(w * h);
+    let mut jps = Jps::new(&model);
     let never = Termination::never();
     let out = std::io::stdout();
     let mut out = out.lock();
@@ -35,8 +38,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         let v: Vec<i64> = line?.split_whitespace().map(str::parse).collect::<Result<_, _>>()?;
         let [sx, sy, gx, gy] = v[..] else { return Err("a query is four integers: sx sy gx gy".into()) };
         let (start, goal) = (Cell::new(sx, sy), Cell::new(gx, gy));
-        let (mut best_ours, mut best_peer) = (f64::INFINITY, f64::INFINITY);
-        let (mut len_ours, mut len_peer) = (f64::NAN, f64::NAN);
+        let (mut best_ours, mut best_peer, mut best_jps) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        let (mut len_ours, mut len_peer, mut len_jps) = (f64::NAN, f64::NAN, f64::NAN);
         for _ in 0..repeats {
             let t = Instant::now();
             let path = ours.find_path(&model, start, goal, &never);
@@ -46,8 +49,12 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             let peer = peer_astar(w, h, &blocked, (sx, sy), (gx, gy));
             best_peer = best_peer.min(t.elapsed().as_secs_f64());
             len_peer = peer.map_or(f64::NAN, |c| c as f64 / SCALE);
+            let t = Instant::now();
+            let path = jps.find_path(&model, start, goal, &never);
+            best_jps = best_jps.min(t.elapsed().as_secs_f64());
+            len_jps = path.length;
         }
-        writeln!(out, "{best_ours:.9} {best_peer:.9} {len_ours:.9} {len_peer:.9}")?;
+        writeln!(out, "{best_ours:.9} {best_peer:.9} {len_ours:.9} {len_peer:.9} {best_jps:.9} {len_jps:.9}")?;
     }
     Ok(())
 }

@@ -100,6 +100,9 @@ choice_enum!(
         Bnm = "bnm": "the paper's Boundary Node Method",
         /// A* on the 8-connected grid (optimal on that graph).
         AStar = "astar": "A* on the 8-connected grid of free cell centres (optimal there)",
+        /// Jump point search: A*'s optimal lengths, far fewer expansions (plain A* where the
+        /// clearance makes the moves non-uniform, as at 0).
+        Jps = "jps": "jump point search: A*'s optimal lengths, faster",
         /// Theta*: any-angle A* over free cell centres.
         Theta = "theta": "Theta*, any-angle A*",
         /// The exact Euclidean shortest path at the clearance (tangent visibility graph).
@@ -137,6 +140,8 @@ choice_enum!(
     Fallback, "fallback", {
         /// A* (complete on the grid).
         AStar = "astar": "A* (complete on the grid)",
+        /// Jump point search (complete on the grid, A*'s lengths).
+        Jps = "jps": "jump point search (complete on the grid, A*'s lengths)",
         /// Theta*.
         Theta = "theta": "Theta*",
         /// No fallback: the segment stays failed.
@@ -149,6 +154,7 @@ impl Fallback {
     pub fn planner(self) -> Option<Planner> {
         match self {
             Self::AStar => Some(Planner::AStar),
+            Self::Jps => Some(Planner::Jps),
             Self::Theta => Some(Planner::Theta),
             Self::None => None,
         }

@@ -204,6 +204,7 @@ fn guide_path(
 ) -> Option<Vec<Cell>> {
     let planner = match settings.tour.planner {
         Planner::Bnm => Planner::Bnm,
+        Planner::Jps => Planner::Jps,
         Planner::AStar | Planner::Theta | Planner::Exact => Planner::AStar,
     };
     let raw = planners.run(planner, &settings.tour, a, b, stop).ok()?;

@@ -1,47 +1,74 @@
 //! A* on the 8-connected grid of free cell centres with octile costs: complete and optimal.
-
-use std::collections::BinaryHeap;
+//!
+//! The search runs over flat arrays: one 16-byte record per cell (cost so far as exact move
+//! counts, parent, generation stamp), the model's precomputed free-move masks, neighbour
+//! offsets as index deltas and a packed-integer heap ([`GridQueue`]). Costs are counted in
+//! straight and diagonal moves ([`Octile`]), so equal `f` values are bit-identical and the
+//! tie-break toward the goal (larger `g` first) works as intended. Nothing is allocated per
+//! node; the arrays and the heap are reused across queries and reset lazily by a stamp.
 
 use super::{GridPath, SearchStatus};
+use crate::cell::cell_path_length;
 use crate::cell::Cell;
-use crate::cell::{cell_path_length, octile};
-use crate::map::collision::CollisionModel;
-use crate::queue::MinCost;
+use crate::map::collision::{CollisionModel, DIRECTIONS};
+use crate::queue::{GridQueue, Octile};
 use crate::termination::{Termination, POLL_EVERY};
 
 /// The parent of the start cell: no cell.
 const NONE: u32 = u32::MAX;
 
+/// What a search knows of one cell. `stamp` is the generation of the query that last touched
+/// it: `generation` means open (reached), `generation + 1` closed (expanded).
+#[derive(Debug, Clone, Copy, Default)]
+struct Node {
+    g: Octile,
+    parent: u32,
+    stamp: u32,
+}
+
 /// Reusable A* search state: its arrays are sized to the grid once and reset lazily by a
 /// generation stamp, so repeated queries cost only what they touch.
 #[derive(Debug, Clone)]
 pub struct AStar {
-    g: Vec<f64>,
-    parent: Vec<u32>,
-    stamp: Vec<u32>,
-    closed: Vec<u32>,
+    nodes: Vec<Node>,
+    open: GridQueue,
     generation: u32,
+}
+
+/// The index deltas of [`DIRECTIONS`] on a grid `width` cells wide.
+pub(crate) fn index_deltas(width: usize) -> [isize; 8] {
+    DIRECTIONS.map(|(dx, dy)| dy as isize * width as isize + dx as isize)
+}
+
+/// The counts of one move in direction `k` of [`DIRECTIONS`] (odd `k` are diagonal).
+pub(crate) const fn unit_move(k: usize) -> Octile {
+    if k % 2 == 1 {
+        Octile { straight: 0, diagonal: 1 }
+    } else {
+        Octile { straight: 1, diagonal: 0 }
+    }
 }
 
 impl AStar {
     /// Search state for grids of `cells` cells.
     pub fn new(cells: usize) -> Self {
         Self {
-            g: vec![0.0; cells],
-            parent: vec![NONE; cells],
-            stamp: vec![0; cells],
-            closed: vec![0; cells],
+            nodes: vec![Node { g: Octile::default(), parent: NONE, stamp: 0 }; cells],
+            open: GridQueue::default(),
             generation: 0,
         }
     }
 
-    fn next_generation(&mut self) {
-        self.generation = self.generation.wrapping_add(1);
-        if self.generation == 0 {
-            self.stamp.fill(0);
-            self.closed.fill(0);
-            self.generation = 1;
+    /// Starts a query: a fresh pair of stamps, every record reset when they run out.
+    fn next_generation(&mut self) -> u32 {
+        if self.generation >= u32::MAX - 2 {
+            for node in &mut self.nodes {
+                node.stamp = 0;
+            }
+            self.generation = 0;
         }
+        self.generation += 2;
+        self.generation
     }
 
     /// Shortest 8-connected path from `start` to `goal`. Both must be free cells of the model;
@@ -53,19 +80,25 @@ impl AStar {
         if !model.is_free_cell(start) || !model.is_free_cell(goal) {
             return none(SearchStatus::NoPath, 0);
         }
-        self.next_generation();
-        let gen = self.generation;
+        assert_eq!(self.nodes.len(), grid.cell_count(), "A* state sized for another grid");
+        let open_stamp = self.next_generation();
+        let closed_stamp = open_stamp + 1;
+        let width = grid.width();
+        let deltas = index_deltas(width);
+        let (gx, gy) = (goal.x as u32, goal.y as u32);
         let (s, t) = (grid.index(start), grid.index(goal));
-        let mut open = BinaryHeap::new();
-        self.g[s] = 0.0;
-        self.parent[s] = NONE;
-        self.stamp[s] = gen;
-        // smaller f first, then larger g (deeper nodes), then the smaller cell index
-        open.push(MinCost { cost: octile(start, goal), tie: 0.0, item: s as u32 });
+        let nodes = &mut self.nodes;
+        let open = &mut self.open;
+        open.clear();
+        nodes[s] = Node { g: Octile::default(), parent: NONE, stamp: open_stamp };
+        let h0 = Octile::between(gx.abs_diff(start.x as u32), gy.abs_diff(start.y as u32));
+        open.push(h0.value(), 0.0, s as u32);
         let mut expanded = 0;
-        while let Some(MinCost { tie: g, item: index, .. }) = open.pop() {
+        while let Some(index) = open.pop() {
             let i = index as usize;
-            if self.closed[i] == gen || g > self.g[i] {
+            let node = nodes[i];
+            // a stale entry: the cell was expanded from a cheaper entry already
+            if node.stamp == closed_stamp {
                 continue;
             }
             if expanded % POLL_EVERY == 0 {
@@ -73,36 +106,49 @@ impl AStar {
                     return none(SearchStatus::Stopped(why), expanded);
                 }
             }
-            self.closed[i] = gen;
+            nodes[i].stamp = closed_stamp;
             expanded += 1;
             if i == t {
-                let cells = self.trace(model, t);
+                let cells = trace(nodes, width, t);
                 return GridPath { status: SearchStatus::Found, length: cell_path_length(&cells), cells, expanded };
             }
-            for (j, cost) in model.moves_from(i) {
-                let ng = g + cost;
-                if self.closed[j] == gen || (self.stamp[j] == gen && ng >= self.g[j]) {
+            let (x, y) = ((i % width) as u32, (i / width) as u32);
+            let mut mask = model.move_mask_of(i);
+            while mask != 0 {
+                let k = mask.trailing_zeros() as usize;
+                mask &= mask - 1;
+                let j = i.wrapping_add_signed(deltas[k]);
+                let next = &mut nodes[j];
+                if next.stamp == closed_stamp {
                     continue;
                 }
-                self.stamp[j] = gen;
-                self.g[j] = ng;
-                self.parent[j] = index;
-                open.push(MinCost { cost: ng + octile(grid.cell(j), goal), tie: ng, item: j as u32 });
+                let ng = node.g.plus(unit_move(k));
+                let g = ng.value();
+                if next.stamp == open_stamp && g >= next.g.value() {
+                    continue;
+                }
+                *next = Node { g: ng, parent: index, stamp: open_stamp };
+                let (dx, dy) = DIRECTIONS[k];
+                let (nx, ny) = (x.wrapping_add_signed(dx as i32), y.wrapping_add_signed(dy as i32));
+                let f = ng.plus(Octile::between(nx.abs_diff(gx), ny.abs_diff(gy)));
+                open.push(f.value(), g, j as u32);
             }
         }
         none(SearchStatus::NoPath, expanded)
     }
+}
 
-    fn trace(&self, model: &CollisionModel, goal: usize) -> Vec<Cell> {
-        let mut cells = vec![model.grid().cell(goal)];
-        let mut i = goal;
-        while self.parent[i] != NONE {
-            i = self.parent[i] as usize;
-            cells.push(model.grid().cell(i));
-        }
-        cells.reverse();
-        cells
+/// The cells from the start to `goal`, following the parents.
+fn trace(nodes: &[Node], width: usize, goal: usize) -> Vec<Cell> {
+    let cell = |i: usize| Cell::new((i % width) as i64, (i / width) as i64);
+    let mut cells = vec![cell(goal)];
+    let mut i = goal;
+    while nodes[i].parent != NONE {
+        i = nodes[i].parent as usize;
+        cells.push(cell(i));
     }
+    cells.reverse();
+    cells
 }
 
 /// One-off A* query that runs to the end; see [`AStar::find_path`].

@@ -1,8 +1,10 @@
-//! Stage 4, segment planners: a path between two goals (A*, the BNM, Theta*, the exact planner).
+//! Stage 4, segment planners: a path between two goals (A*, jump point search, the BNM, Theta*,
+//! the exact planner).
 
 pub mod astar;
 pub mod bnm;
 pub mod exact;
+pub mod jps;
 pub mod planners;
 pub mod potential;
 pub mod tangent;

@@ -6,6 +6,7 @@ use crate::options::Planner;
 use crate::segment::astar::AStar;
 use crate::segment::bnm::{Bnm, BnmStatus};
 use crate::segment::exact::{exact_path_with, ExactStatus};
+use crate::segment::jps::Jps;
 use crate::segment::tangent::{convex_corners, Corner};
 use crate::segment::theta::theta_star_until;
 use crate::segment::SearchStatus;
@@ -30,6 +31,7 @@ pub type Raw = std::result::Result<RawPath, Failure>;
 pub struct SegmentPlanners<'m> {
     model: &'m CollisionModel,
     astar: Option<AStar>,
+    jps: Option<Jps>,
     bnm: Option<Bnm>,
     corners: Option<Vec<Corner>>,
 }
@@ -50,7 +52,7 @@ fn searched(status: SearchStatus, planner: Planner, path: impl FnOnce() -> RawPa
 impl<'m> SegmentPlanners<'m> {
     /// Planners over `model`; their state is allocated on first use.
     pub fn new(model: &'m CollisionModel) -> Self {
-        Self { model, astar: None, bnm: None, corners: None }
+        Self { model, astar: None, jps: None, bnm: None, corners: None }
     }
 
     /// The collision model the planners search.
@@ -71,6 +73,10 @@ impl<'m> SegmentPlanners<'m> {
         match planner {
             Planner::AStar => {
                 let found = self.astar.get_or_insert_with(|| AStar::new(cells)).find_path(self.model, a, b, stop);
+                searched(found.status, planner, || cells_to_raw(&found.cells))
+            }
+            Planner::Jps => {
+                let found = self.jps.get_or_insert_with(|| Jps::new(self.model)).find_path(self.model, a, b, stop);
                 searched(found.status, planner, || cells_to_raw(&found.cells))
             }
             Planner::Bnm => {
