@@ -49,115 +49,95 @@ struct Node {
     dir: u8,
 }
 
-/// Free cells as bit lines (rows, or columns when transposed) padded by one blocked line and
-/// column on every side: position `p` of line `l` is cell `p - 1` of line `l - 1`.
+/// A jump-distance entry with this bit set: a jump point lies that many steps ahead.
+const FOUND: u16 = 1 << 15;
+
+/// The longest run one entry describes; the entry `LIMIT` (without [`FOUND`]) means `LIMIT`
+/// free steps without a stop, the lookup continuing at the cell that far ahead.
+const LIMIT: u16 = FOUND - 1;
+
+/// The straight jumps of every free cell, precomputed (the straight half of JPS+): per cell
+/// and straight direction (east, south, west, north: [`DIRECTIONS`] index `k / 2`), the
+/// steps to the first cell with a forced neighbour (with [`FOUND`]) or the free steps before
+/// a blocked cell (without). A jump is then a lookup and a check whether the goal lies on the
+/// run; a diagonal jump makes two per step.
 #[derive(Debug, Clone)]
-struct BitLines {
-    words: usize,
-    bits: Vec<u64>,
-}
-
-impl BitLines {
-    /// `lines` lines of `len` cells; `free(line, position)` on the unpadded cells.
-    fn new(lines: usize, len: usize, free: impl Fn(usize, usize) -> bool) -> Self {
-        // one spare word so that a 64-bit window may start at any position up to `len + 1`
-        let words = (len + 2).div_ceil(64) + 1;
-        let mut bits = vec![0u64; (lines + 2) * words];
-        for l in 0..lines {
-            for p in 0..len {
-                if free(l, p) {
-                    let (line, pos) = (l + 1, p + 1);
-                    bits[line * words + pos / 64] |= 1 << (pos % 64);
-                }
-            }
-        }
-        Self { words, bits }
-    }
-
-    /// Bits `pos .. pos + 64` of padded line `line`, bit 0 = `pos`.
-    #[inline]
-    fn window(&self, line: usize, pos: usize) -> u64 {
-        let base = line * self.words + pos / 64;
-        let shift = pos % 64;
-        let lo = self.bits[base] >> shift;
-        if shift == 0 {
-            lo
-        } else {
-            lo | (self.bits[base + 1] << (64 - shift))
-        }
-    }
-
-    /// The first stop of a straight jump along padded line `line` from padded position `from`
-    /// toward higher positions: the position of the goal (`goal`, a padded position on this
-    /// line) or of a cell with a forced neighbour, `None` if a blocked cell comes first.
-    #[inline]
-    fn jump(&self, line: usize, from: usize, goal: Option<usize>) -> Option<usize> {
-        let mut pos = from + 1;
-        loop {
-            let here = self.window(line, pos);
-            let (above, above_behind) = (self.window(line - 1, pos), self.window(line - 1, pos - 1));
-            let (below, below_behind) = (self.window(line + 1, pos), self.window(line + 1, pos - 1));
-            let mut stops = !here | (above & !above_behind) | (below & !below_behind);
-            if let Some(g) = goal {
-                if g >= pos && g - pos < 64 {
-                    stops |= 1 << (g - pos);
-                }
-            }
-            if stops != 0 {
-                let offset = stops.trailing_zeros() as usize;
-                return ((here >> offset) & 1 == 1).then_some(pos + offset);
-            }
-            pos += 64;
-        }
-    }
-}
-
-/// The four scan orientations of the straight jumps.
-#[derive(Debug, Clone)]
-struct Scans {
+struct Jumps {
     width: usize,
     height: usize,
-    /// Rows, +x toward higher bits.
-    east: BitLines,
-    /// Rows mirrored, -x toward higher bits.
-    west: BitLines,
-    /// Columns, +y toward higher bits.
-    south: BitLines,
-    /// Columns mirrored, -y toward higher bits.
-    north: BitLines,
+    table: Vec<u16>,
 }
 
-impl Scans {
+impl Jumps {
     fn new(model: &CollisionModel) -> Self {
-        let (w, h) = (model.grid().width(), model.grid().height());
-        let free = |x: usize, y: usize| model.is_free_cell(Cell::new(x as i64, y as i64));
-        Self {
-            width: w,
-            height: h,
-            east: BitLines::new(h, w, |y, x| free(x, y)),
-            west: BitLines::new(h, w, |y, x| free(w - 1 - x, y)),
-            south: BitLines::new(w, h, |x, y| free(x, y)),
-            north: BitLines::new(w, h, |x, y| free(x, h - 1 - y)),
+        let grid = model.grid();
+        let (w, h) = (grid.width(), grid.height());
+        let free = |x: i64, y: i64| model.is_free_cell(Cell::new(x, y));
+        let mut table = vec![0u16; 4 * w * h];
+        for q in 0..4 {
+            let (dx, dy) = DIRECTIONS[2 * q];
+            let (sx, sy) = (-dy, dx);
+            // visit each cell after the one ahead of it
+            let xs: Vec<usize> = if dx > 0 { (0..w).rev().collect() } else { (0..w).collect() };
+            let ys: Vec<usize> = if dy > 0 { (0..h).rev().collect() } else { (0..h).collect() };
+            for &y in &ys {
+                for &x in &xs {
+                    let (cx, cy) = (x as i64, y as i64);
+                    let (nx, ny) = (cx + dx, cy + dy);
+                    let entry = if !free(cx, cy) || !free(nx, ny) {
+                        0
+                    } else if (free(nx + sx, ny + sy) && !free(cx + sx, cy + sy))
+                        || (free(nx - sx, ny - sy) && !free(cx - sx, cy - sy))
+                    {
+                        FOUND | 1
+                    } else {
+                        // one step more than the cell ahead, or a run too long for one entry
+                        let ahead = table[4 * grid.index(Cell::new(nx, ny)) + q];
+                        let steps = ahead & LIMIT;
+                        if steps == LIMIT || (ahead & FOUND == 0 && steps + 1 == LIMIT) {
+                            LIMIT
+                        } else {
+                            ahead + 1
+                        }
+                    };
+                    table[4 * (y * w + x) + q] = entry;
+                }
+            }
         }
+        Self { width: w, height: h, table }
     }
 
-    /// The next jump point from `(x, y)` in straight direction `(dx, dy)`: its distance in
-    /// cells, `None` if there is none before a blocked cell.
+    /// The next jump point from cell `i` at `(x, y)` in straight direction `k`: its distance
+    /// in cells (the goal counts as one), `None` if a blocked cell comes first.
     #[inline]
-    fn straight(&self, x: usize, y: usize, dx: i64, dy: i64, goal: (usize, usize)) -> Option<usize> {
-        let (w, h) = (self.width, self.height);
-        match (dx, dy) {
-            (1, 0) => self.east.jump(y + 1, x + 1, (goal.1 == y).then_some(goal.0 + 1)).map(|p| p - (x + 1)),
-            (-1, 0) => self.west.jump(y + 1, w - x, (goal.1 == y).then_some(w - goal.0)).map(|p| p - (w - x)),
-            (0, 1) => self.south.jump(x + 1, y + 1, (goal.0 == x).then_some(goal.1 + 1)).map(|p| p - (y + 1)),
-            _ => self.north.jump(x + 1, h - y, (goal.0 == x).then_some(h - goal.1)).map(|p| p - (h - y)),
+    fn straight(&self, i: usize, x: usize, y: usize, k: usize, goal: (usize, usize)) -> Option<usize> {
+        let goal_at = match k {
+            0 => (goal.1 == y && goal.0 > x).then(|| goal.0 - x),
+            2 => (goal.0 == x && goal.1 > y).then(|| goal.1 - y),
+            4 => (goal.1 == y && goal.0 < x).then(|| x - goal.0),
+            _ => (goal.0 == x && goal.1 < y).then(|| y - goal.1),
+        };
+        let q = k / 2;
+        let mut entry = self.table[4 * i + q];
+        let mut base = 0;
+        loop {
+            let steps = base + usize::from(entry & LIMIT);
+            if let Some(m) = goal_at {
+                if m <= steps {
+                    return Some(m);
+                }
+            }
+            if entry & FOUND != 0 {
+                return Some(steps);
+            }
+            if entry != LIMIT {
+                return None;
+            }
+            base = steps;
+            let (dx, dy) = DIRECTIONS[k];
+            let (ax, ay) = (x as i64 + dx * base as i64, y as i64 + dy * base as i64);
+            entry = self.table[4 * (ay as usize * self.width + ax as usize) + q];
         }
-    }
-
-    /// Whether a straight jump from `(x, y)` in `(dx, dy)` finds anything.
-    #[inline]
-    fn finds(&self, x: usize, y: usize, dx: i64, dy: i64, goal: (usize, usize)) -> bool {
-        self.straight(x, y, dx, dy, goal).is_some()
     }
 }
 
@@ -166,7 +146,7 @@ impl Scans {
 #[derive(Debug, Clone)]
 pub struct Jps {
     /// `None` when the model's moves are not the uniform graph: A* answers then.
-    scans: Option<Scans>,
+    scans: Option<Jumps>,
     nodes: Vec<Node>,
     open: GridQueue,
     generation: u32,
@@ -195,7 +175,7 @@ fn uniform_moves(model: &CollisionModel) -> bool {
 impl Jps {
     /// Search state for `model`: the uniform-move check and the bit rows, O(cells) once.
     pub fn new(model: &CollisionModel) -> Self {
-        let scans = uniform_moves(model).then(|| Scans::new(model));
+        let scans = uniform_moves(model).then(|| Jumps::new(model));
         let nodes = if scans.is_some() { vec![Node::default(); model.grid().cell_count()] } else { Vec::new() };
         Self { scans, nodes, open: GridQueue::default(), generation: 0, astar: None }
     }
@@ -267,15 +247,15 @@ impl Jps {
                 return GridPath { status: SearchStatus::Found, length: cell_path_length(&cells), cells, expanded };
             }
             let (x, y) = (i % width, i / width);
-            let mut dirs = successors(model, i, node.dir) & model.move_mask_of(i);
+            let mut dirs = successors(model, &deltas, i, node.dir) & model.move_mask_of(i);
             while dirs != 0 {
                 let k = dirs.trailing_zeros() as usize;
                 dirs &= dirs - 1;
                 let (dx, dy) = DIRECTIONS[k];
                 let steps = if k % 2 == 0 {
-                    scans.straight(x, y, dx, dy, target)
+                    scans.straight(i, x, y, k, target)
                 } else {
-                    diagonal_jump(model, scans, &deltas, i, k, target)
+                    diagonal_jump(model, scans, &deltas, (i, x, y), k, target)
                 };
                 let Some(steps) = steps else { continue };
                 let j = i.wrapping_add_signed(deltas[k] * steps as isize);
@@ -307,8 +287,12 @@ impl Jps {
 
 /// The directions worth jumping in from cell `i` reached in direction `dir` (before the
 /// cell's own move mask): natural and forced neighbours, as a mask over [`DIRECTIONS`].
+///
+/// A side cell `i + s` of a straight arrival is forced when it is free (the move `s` from
+/// `i` is free) while the cell behind it is blocked; the cell behind `i`, `i - d`, is free
+/// (the jump ran over it), so that is: the move `s` from `i - d` is not free.
 #[inline]
-fn successors(model: &CollisionModel, i: usize, dir: u8) -> u8 {
+fn successors(model: &CollisionModel, deltas: &[isize; 8], i: usize, dir: u8) -> u8 {
     if dir == ANY {
         return 0xff;
     }
@@ -317,16 +301,12 @@ fn successors(model: &CollisionModel, i: usize, dir: u8) -> u8 {
         // diagonal: straight on, and its two components (the neighbouring directions)
         return (1 << k) | (1 << ((k + 1) % 8)) | (1 << ((k + 7) % 8));
     }
-    let grid = model.grid();
-    let c = grid.cell(i);
-    let (dx, dy) = DIRECTIONS[k];
+    let here = model.move_mask_of(i);
+    let behind = model.move_mask_of(i.wrapping_add_signed(-deltas[k]));
     let mut dirs = 1u8 << k;
     // the two perpendicular directions, k + 2 and k - 2, with the diagonals between
     for (side, diagonal) in [((k + 2) % 8, (k + 1) % 8), ((k + 6) % 8, (k + 7) % 8)] {
-        let (sx, sy) = DIRECTIONS[side];
-        let beside = Cell::new(c.x + sx, c.y + sy);
-        let behind = Cell::new(c.x + sx - dx, c.y + sy - dy);
-        if model.is_free_cell(beside) && !model.is_free_cell(behind) {
+        if here & !behind & (1 << side) != 0 {
             dirs |= (1 << side) | (1 << diagonal);
         }
     }
@@ -338,15 +318,15 @@ fn successors(model: &CollisionModel, i: usize, dir: u8) -> u8 {
 #[inline]
 fn diagonal_jump(
     model: &CollisionModel,
-    scans: &Scans,
+    scans: &Jumps,
     deltas: &[isize; 8],
-    i: usize,
+    (i, x, y): (usize, usize, usize),
     k: usize,
     goal: (usize, usize),
 ) -> Option<usize> {
     let (dx, dy) = DIRECTIONS[k];
-    let width = scans.width;
-    let (mut x, mut y) = (i % width, i / width);
+    let (horizontal, vertical) = (if dx > 0 { 0 } else { 4 }, if dy > 0 { 2 } else { 6 });
+    let (mut x, mut y) = (x, y);
     let mut at = i;
     let mut steps = 0;
     while model.can_move(at, k) {
@@ -354,7 +334,10 @@ fn diagonal_jump(
         x = x.wrapping_add_signed(dx as isize);
         y = y.wrapping_add_signed(dy as isize);
         steps += 1;
-        if (x, y) == goal || scans.finds(x, y, dx, 0, goal) || scans.finds(x, y, 0, dy, goal) {
+        if (x, y) == goal
+            || scans.straight(at, x, y, horizontal, goal).is_some()
+            || scans.straight(at, x, y, vertical, goal).is_some()
+        {
             return Some(steps);
         }
     }
@@ -452,6 +435,25 @@ mod tests {
         let rows = [open.as_str(), wall.as_str(), open.as_str()];
         let m = model(&rows, 0.5);
         for (a, b) in [((0, 1), (149, 1)), ((149, 2), (0, 0)), ((69, 1), (71, 1)), ((0, 0), (149, 0))] {
+            let (a, b) = (Cell::new(a.0, a.1), Cell::new(b.0, b.1));
+            let (fast, plain) = (jps(&m, a, b), astar(&m, a, b));
+            assert!((fast.length - plain.length).abs() < 1e-9, "{a:?} {b:?}: {} vs {}", fast.length, plain.length);
+            assert!(is_move_chain(&m, &fast.cells));
+        }
+    }
+
+    #[test]
+    fn runs_longer_than_one_table_entry() {
+        // 40 000 columns: straight runs beyond LIMIT cells chain several entries; a forced
+        // neighbour at column 39 000 (the wall below ends there) and the goal past the run
+        let w = 40_000;
+        let mut blocked = vec![false; 2 * w];
+        for x in 0..39_000 {
+            blocked[w + x] = true;
+        }
+        let grid = OccupancyGrid::new(w, 2, blocked, 2 * w).unwrap();
+        let m = CollisionModel::new(Arc::new(grid), 0.5).unwrap();
+        for (a, b) in [((0, 0), (39_999, 0)), ((0, 0), (39_999, 1)), ((39_999, 1), (0, 0)), ((5, 0), (39_000, 1))] {
             let (a, b) = (Cell::new(a.0, a.1), Cell::new(b.0, b.1));
             let (fast, plain) = (jps(&m, a, b), astar(&m, a, b));
             assert!((fast.length - plain.length).abs() < 1e-9, "{a:?} {b:?}: {} vs {}", fast.length, plain.length);
