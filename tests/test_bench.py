@@ -109,10 +109,11 @@ def test_rust_peer_lengths_are_optimal(rust_peer: Path) -> None:
     problems = [q for q in load_scen(DATA / "movingai" / "scen" / "arena.map.scen") if q.start != q.goal][::16]
     got = peers.rust_astar(DATA / "movingai" / "maps" / "arena.map", [(q.start, q.goal) for q in problems], 2)
     assert got is not None and len(got) == len(problems) > 5
-    for q, ((ours_s, ours_len), (peer_s, peer_len)) in zip(problems, got, strict=True):
+    for q, ((ours_s, ours_len), (peer_s, peer_len), (jps_s, jps_len)) in zip(problems, got, strict=True):
         assert ours_len == pytest.approx(q.optimal_length, abs=1e-3)
         assert peer_len == pytest.approx(q.optimal_length, abs=1e-3)
-        assert ours_s > 0 and peer_s > 0
+        assert jps_len == pytest.approx(q.optimal_length, abs=1e-3)
+        assert ours_s > 0 and peer_s > 0 and jps_s > 0
 
 
 @needs_data
@@ -120,9 +121,10 @@ def test_astar_suite_with_and_without_rust_peer(tmp_path: Path, rust_peer: Path,
                                                 monkeypatch: pytest.MonkeyPatch) -> None:
     got = {r["tool"]: r for r in _run(tmp_path, "astar")}
     assert got["multigoal-core"]["check"] == got["pathfinding-rs"]["check"] == "valid"
+    assert got["multigoal-core jps"]["check"] == "valid"
     monkeypatch.setenv(peers.RUST_ASTAR_ENV, str(tmp_path / "absent"))
     got = {r["tool"]: r for r in _run(tmp_path, "astar")}
-    assert got["pathfinding-rs"]["check"] == peers.NOT_INSTALLED
+    assert got["pathfinding-rs"]["check"] == got["multigoal-core jps"]["check"] == peers.NOT_INSTALLED
     assert got["multigoal"]["check"] == "valid"
 
 

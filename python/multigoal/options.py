@@ -18,10 +18,10 @@ __all__ = ["OPTIONS", "Option", "choices", "default", "option", "Order", "Distan
 
 Order = Literal["ga", "nearest", "given", "exact", "best"]
 Distance = Literal["euclidean", "geodesic"]
-Planner = Literal["bnm", "astar", "theta", "exact"]
+Planner = Literal["bnm", "astar", "jps", "theta", "exact"]
 Enhance = Literal["pem", "taut", "none"]
 Potential = Literal["paper", "euclidean", "literal"]
-Fallback = Literal["astar", "theta", "none"]
+Fallback = Literal["astar", "jps", "theta", "none"]
 Mode = Literal["visit-all", "split", "assigned"]
 FleetMethod = Literal["planned", "reactive"]
 Objective = Literal["makespan", "sum"]

@@ -219,8 +219,8 @@ def enhancement_problems(segment: Any, enhance: str, where: str) -> list[Problem
 
 
 def optimality_problems(graph: Graph8, segment: Any, planner: str, enhance: str, where: str) -> list[Problem]:
-    """Lengths against the oracle's shortest paths: an A* path (not enhanced) is exactly the
-    8-connected optimum; the exact planner is never longer than it nor shorter than the straight
+    """Lengths against the oracle's shortest paths: an A* or JPS path (not enhanced) is exactly
+    the 8-connected optimum; the exact planner is never longer than it nor shorter than the straight
     line; no path is shorter than the straight line."""
     a, b = np.asarray(segment.from_, float), np.asarray(segment.to, float)
     straight = float(np.hypot(*(b - a)))
@@ -231,13 +231,13 @@ def optimality_problems(graph: Graph8, segment: Any, planner: str, enhance: str,
     if segment.optimal_length is not None and segment.optimal_length > segment.length * (1 + LEN_TOL) + EPS:
         out.append(Problem("length", f"{where}: optimal_length {segment.optimal_length!r} "
                                      f"above length {segment.length!r}"))
-    if segment.status != "ok" or enhance != "none" or planner not in ("astar", "exact"):
+    if segment.status != "ok" or enhance != "none" or planner not in ("astar", "jps", "exact"):
         return out
     if not (np.all(a == np.round(a)) and np.all(b == np.round(b))):
         return out
     grid_optimum = graph.distance(a.astype(int), b.astype(int))
-    if planner == "astar" and not _close(segment.length, grid_optimum):
-        out.append(Problem("optimality", f"{where}: A* length {segment.length!r}, "
+    if planner in ("astar", "jps") and not _close(segment.length, grid_optimum):
+        out.append(Problem("optimality", f"{where}: {planner} length {segment.length!r}, "
                                          f"8-connected optimum {grid_optimum!r}"))
     if planner == "exact" and np.isfinite(grid_optimum) and best > grid_optimum * (1 + LEN_TOL) + EPS:
         out.append(Problem("optimality", f"{where}: exact length {best!r} "
@@ -369,9 +369,10 @@ def tour_problems(blocked: np.ndarray, clearance: float, goals: np.ndarray, plan
 
 
 def incomplete_problems(plan_segments, planner: str, fallback: str) -> list[Problem]:
-    """With every goal in one component, a complete planner (A*, Theta* on the same graph, the
-    exact planner short of its time limit) or a complete fallback never leaves a segment failed."""
-    complete = planner in ("astar", "theta", "exact") or fallback in ("astar", "theta")
+    """With every goal in one component, a complete planner (A*, JPS, Theta* on the same graph,
+    the exact planner short of its time limit) or a complete fallback never leaves a segment
+    failed."""
+    complete = planner in ("astar", "jps", "theta", "exact") or fallback in ("astar", "jps", "theta")
     out = []
     for k, s in enumerate(plan_segments):
         if complete and s.status == "failed" and "time limit" not in s.message:

@@ -142,6 +142,8 @@ def bnm_figure(rows: list[Row]) -> Figure:
 ASTAR_CASES = [("arena", "scen/arena.map.scen"), ("den312d", "scen/den312d.map.scen"),
                ("Berlin_1_256", "scen/Berlin_1_256.map.scen"), ("32room_000", "scen/32room_000.map.scen"),
                ("random512-10-0", "scen/random512-10-0.map.scen"), ("maze512-8-0", "scen/maze512-8-0.map.scen")]
+#: The rows of the Rust peer binary, in the order it reports them.
+RUST_TOOLS = ("multigoal-core", "pathfinding-rs", "multigoal-core jps")
 #: Runs per query of multigoal and of the Rust crates; the best one counts (the slow Python
 #: peers run once).
 REPEATS = 10
@@ -154,7 +156,7 @@ def astar_tasks(p: Params) -> list[Task]:
 
 def astar_run(task: Task) -> list[Row]:
     """One query by multigoal's A* (through the Python API, and the core alone in the Rust peer
-    binary) and by each installed peer: seconds (best of :data:`REPEATS` for ours and the Rust
+    binary), by the core's jump point search (in the peer binary) and by each installed peer: seconds (best of :data:`REPEATS` for ours and the Rust
     crate), length, its match with the scenario's optimum; multigoal's path goes through the
     checker too."""
     from .. import api
@@ -172,7 +174,7 @@ def astar_run(task: Task) -> list[Row]:
                       {"check": "invalid", "reason": r.message})}]
     measured: dict[str, tuple[float, float] | None] = {}
     rust = peers.rust_astar(Path(task["data"]) / "movingai" / "maps" / f"{task['map']}.map", [(start, goal)], REPEATS)
-    for k, tool in enumerate(("multigoal-core", "pathfinding-rs")):
+    for k, tool in enumerate(RUST_TOOLS):
         measured[tool] = None if rust is None else rust[0][k]
     for tool, query in (("scipy", peers.scipy_query), ("pathfinding", peers.pathfinding_query)):
         measured[tool] = query(grid.blocked, start, goal) if peers.installed(tool) else None
@@ -210,9 +212,10 @@ def astar_summary(rows: list[Row]) -> Summary:
     return Summary(["map", "tool", "queries", "mean ms", "optimal length", "time / multigoal",
                     "time / multigoal-core", "invalid"], out,
                    ["MovingAI point queries, the same for every tool, on one machine; multigoal: "
-                    f"find_path(planner='astar') through Python, best of {REPEATS}; multigoal-core and "
-                    f"pathfinding-rs: the core's A* and the Rust `pathfinding` crate's `astar` (a successor "
-                    f"closure over the same grid) in one process of the peer binary "
+                    f"find_path(planner='astar') through Python, best of {REPEATS}; multigoal-core, "
+                    f"pathfinding-rs and multigoal-core jps: the core's A*, the Rust `pathfinding` crate's "
+                    f"`astar` (a successor closure over the same grid) and the core's jump point search in "
+                    f"one process of the peer binary "
                     f"(`{peers.RUST_ASTAR_BUILD}`), best of {REPEATS}; scipy: a full Dijkstra sweep from the "
                     "start; pathfinding: python-pathfinding's AStarFinder(only_when_no_obstacle), once. Maps, "
                     "graphs and grids built untimed."])

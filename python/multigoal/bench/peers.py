@@ -111,7 +111,7 @@ def pathfinding_query(blocked: np.ndarray, start: tuple[int, int], goal: tuple[i
 
 
 def rust_astar_binary() -> Path | None:
-    """The Rust peer binary (multigoal-core's A* beside the ``pathfinding`` crate's): the path
+    """The Rust peer binary (multigoal-core's A* and JPS beside the ``pathfinding`` crate's A*): the path
     in ``MULTIGOAL_ASTAR_PEER``, else on ``PATH``, else the project's own build; ``None`` if
     none is there (``make bench`` builds it)."""
     named = os.environ.get(RUST_ASTAR_ENV)
@@ -124,10 +124,10 @@ def rust_astar_binary() -> Path | None:
 
 
 def rust_astar(map_file: Path, queries: list[tuple[tuple[int, int], tuple[int, int]]],
-               repeats: int) -> list[tuple[tuple[float, float], tuple[float, float]]] | None:
-    """Per query, (seconds, length) of multigoal-core's A* and of the ``pathfinding`` crate's, best
-    of ``repeats`` each, both in one process of the peer binary; ``None`` when it is not built.
-    A length is NaN where a search found no path."""
+               repeats: int) -> list[tuple[tuple[float, float], tuple[float, float], tuple[float, float]]] | None:
+    """Per query, (seconds, length) of multigoal-core's A*, of the ``pathfinding`` crate's A* and
+    of multigoal-core's jump point search, best of ``repeats`` each, all in one process of the
+    peer binary; ``None`` when it is not built. A length is NaN where a search found no path."""
     binary = rust_astar_binary()
     if binary is None:
         return None
@@ -138,6 +138,10 @@ def rust_astar(map_file: Path, queries: list[tuple[tuple[int, int], tuple[int, i
         raise RuntimeError(f"{binary} failed on {map_file}: {done.stderr.strip()}")
     out = []
     for line in done.stdout.splitlines():
-        ours_s, peer_s, ours_len, peer_len = (float(v) for v in line.split())
-        out.append(((ours_s, ours_len), (peer_s, peer_len)))
+        fields = line.split()
+        if len(fields) != 6:
+            raise RuntimeError(f"{binary} prints {len(fields)} fields per query, not 6: rebuild it "
+                               f"({RUST_ASTAR_BUILD})")
+        ours_s, peer_s, ours_len, peer_len, jps_s, jps_len = (float(v) for v in fields)
+        out.append(((ours_s, ours_len), (peer_s, peer_len), (jps_s, jps_len)))
     return out
