@@ -17,20 +17,31 @@ use crate::termination::{Termination, POLL_EVERY};
 /// The parent of the start cell: no cell.
 const NONE: u32 = u32::MAX;
 
-/// What a search knows of one cell. `stamp` is the generation of the query that last touched
-/// it: `generation` means open (reached), `generation + 1` closed (expanded).
-#[derive(Debug, Clone, Copy, Default)]
-struct Node {
-    g: Octile,
-    parent: u32,
-    stamp: u32,
+/// What a search knows of one cell, as four words: the cost so far (straight and diagonal
+/// moves), the parent and the stamp, the generation of the query that last touched it
+/// (`generation` means open, reached; `generation + 1` closed, expanded). All zero is "never
+/// touched", so a new state's records come zeroed from the allocator (page by page as a
+/// search touches them) instead of being written: a one-off query on a large map costs what
+/// it searches, not the map.
+type Record = [u32; 4];
+
+/// The fields of a [`Record`].
+const STAMP: usize = 3;
+const PARENT: usize = 2;
+
+fn record(g: Octile, parent: u32, stamp: u32) -> Record {
+    [g.straight, g.diagonal, parent, stamp]
+}
+
+fn cost(r: &Record) -> Octile {
+    Octile { straight: r[0], diagonal: r[1] }
 }
 
 /// Reusable A* search state: its arrays are sized to the grid once and reset lazily by a
 /// generation stamp, so repeated queries cost only what they touch.
 #[derive(Debug, Clone)]
 pub struct AStar {
-    nodes: Vec<Node>,
+    nodes: Vec<Record>,
     open: GridQueue,
     generation: u32,
 }
@@ -52,18 +63,14 @@ pub(crate) const fn unit_move(k: usize) -> Octile {
 impl AStar {
     /// Search state for grids of `cells` cells.
     pub fn new(cells: usize) -> Self {
-        Self {
-            nodes: vec![Node { g: Octile::default(), parent: NONE, stamp: 0 }; cells],
-            open: GridQueue::default(),
-            generation: 0,
-        }
+        Self { nodes: vec![[0; 4]; cells], open: GridQueue::default(), generation: 0 }
     }
 
     /// Starts a query: a fresh pair of stamps, every record reset when they run out.
     fn next_generation(&mut self) -> u32 {
         if self.generation >= u32::MAX - 2 {
             for node in &mut self.nodes {
-                node.stamp = 0;
+                node[STAMP] = 0;
             }
             self.generation = 0;
         }
@@ -74,6 +81,9 @@ impl AStar {
     /// Shortest 8-connected path from `start` to `goal`. Both must be free cells of the model;
     /// otherwise the answer is [`SearchStatus::NoPath`]. When `stop` ends the run first the
     /// answer is [`SearchStatus::Stopped`].
+    ///
+    /// # Panics
+    /// If the state was sized for a grid of another cell count.
     pub fn find_path(&mut self, model: &CollisionModel, start: Cell, goal: Cell, stop: &Termination) -> GridPath {
         let grid = model.grid();
         let none = |status, expanded| GridPath { status, cells: vec![], length: f64::INFINITY, expanded };
@@ -90,7 +100,7 @@ impl AStar {
         let nodes = &mut self.nodes;
         let open = &mut self.open;
         open.clear();
-        nodes[s] = Node { g: Octile::default(), parent: NONE, stamp: open_stamp };
+        nodes[s] = record(Octile::default(), NONE, open_stamp);
         let h0 = Octile::between(gx.abs_diff(start.x as u32), gy.abs_diff(start.y as u32));
         open.push(h0.value(), 0.0, s as u32);
         let mut expanded = 0;
@@ -98,7 +108,7 @@ impl AStar {
             let i = index as usize;
             let node = nodes[i];
             // a stale entry: the cell was expanded from a cheaper entry already
-            if node.stamp == closed_stamp {
+            if node[STAMP] == closed_stamp {
                 continue;
             }
             if expanded % POLL_EVERY == 0 {
@@ -106,7 +116,7 @@ impl AStar {
                     return none(SearchStatus::Stopped(why), expanded);
                 }
             }
-            nodes[i].stamp = closed_stamp;
+            nodes[i][STAMP] = closed_stamp;
             expanded += 1;
             if i == t {
                 let cells = trace(nodes, width, t);
@@ -119,15 +129,15 @@ impl AStar {
                 mask &= mask - 1;
                 let j = i.wrapping_add_signed(deltas[k]);
                 let next = &mut nodes[j];
-                if next.stamp == closed_stamp {
+                if next[STAMP] == closed_stamp {
                     continue;
                 }
-                let ng = node.g.plus(unit_move(k));
+                let ng = cost(&node).plus(unit_move(k));
                 let g = ng.value();
-                if next.stamp == open_stamp && g >= next.g.value() {
+                if next[STAMP] == open_stamp && g >= cost(next).value() {
                     continue;
                 }
-                *next = Node { g: ng, parent: index, stamp: open_stamp };
+                *next = record(ng, index, open_stamp);
                 let (dx, dy) = DIRECTIONS[k];
                 let (nx, ny) = (x.wrapping_add_signed(dx as i32), y.wrapping_add_signed(dy as i32));
                 let f = ng.plus(Octile::between(nx.abs_diff(gx), ny.abs_diff(gy)));
@@ -139,12 +149,12 @@ impl AStar {
 }
 
 /// The cells from the start to `goal`, following the parents.
-fn trace(nodes: &[Node], width: usize, goal: usize) -> Vec<Cell> {
+fn trace(nodes: &[Record], width: usize, goal: usize) -> Vec<Cell> {
     let cell = |i: usize| Cell::new((i % width) as i64, (i / width) as i64);
     let mut cells = vec![cell(goal)];
     let mut i = goal;
-    while nodes[i].parent != NONE {
-        i = nodes[i].parent as usize;
+    while nodes[i][PARENT] != NONE {
+        i = nodes[i][PARENT] as usize;
         cells.push(cell(i));
     }
     cells.reverse();

@@ -39,14 +39,22 @@ const NONE: u32 = u32::MAX;
 /// The direction of the start cell: every move is a successor.
 const ANY: u8 = 8;
 
-/// What a search knows of one jump point (see the A* record).
-#[derive(Debug, Clone, Copy, Default)]
-struct Node {
-    g: Octile,
-    parent: u32,
-    stamp: u32,
-    /// The direction of the jump that reached the cell (index into [`DIRECTIONS`]).
-    dir: u8,
+/// What a search knows of one jump point, as five words (zero: never touched, as in A*):
+/// the cost so far (straight and diagonal moves), the parent, the stamp and the direction of
+/// the jump that reached the cell (an index into [`DIRECTIONS`], or [`ANY`]).
+type Record = [u32; 5];
+
+/// The fields of a [`Record`].
+const PARENT: usize = 2;
+const STAMP: usize = 3;
+const DIR: usize = 4;
+
+fn record(g: Octile, parent: u32, stamp: u32, dir: u8) -> Record {
+    [g.straight, g.diagonal, parent, stamp, u32::from(dir)]
+}
+
+fn cost(r: &Record) -> Octile {
+    Octile { straight: r[0], diagonal: r[1] }
 }
 
 /// A jump-distance entry with this bit set: a jump point lies that many steps ahead.
@@ -69,30 +77,30 @@ struct Jumps {
 }
 
 impl Jumps {
-    fn new(model: &CollisionModel) -> Self {
-        let grid = model.grid();
-        let (w, h) = (grid.width(), grid.height());
-        let free = |x: i64, y: i64| model.is_free_cell(Cell::new(x, y));
+    fn new(free: &Padded) -> Self {
+        let (w, h) = (free.width, free.height);
         let mut table = vec![0u16; 4 * w * h];
         for q in 0..4 {
             let (dx, dy) = DIRECTIONS[2 * q];
-            let (sx, sy) = (-dy, dx);
+            let ahead = free.delta(dx, dy);
+            // the two sides, perpendicular to the direction
+            let (left, right) = (free.delta(-dy, dx), free.delta(dy, -dx));
+            let step = dy as isize * w as isize + dx as isize;
             // visit each cell after the one ahead of it
             let xs: Vec<usize> = if dx > 0 { (0..w).rev().collect() } else { (0..w).collect() };
             let ys: Vec<usize> = if dy > 0 { (0..h).rev().collect() } else { (0..h).collect() };
             for &y in &ys {
                 for &x in &xs {
-                    let (cx, cy) = (x as i64, y as i64);
-                    let (nx, ny) = (cx + dx, cy + dy);
-                    let entry = if !free(cx, cy) || !free(nx, ny) {
+                    let c = free.index(x, y);
+                    let n = c.wrapping_add_signed(ahead);
+                    let f = |p: usize, d: isize| free.cells[p.wrapping_add_signed(d)];
+                    let entry = if !free.cells[c] || !free.cells[n] {
                         0
-                    } else if (free(nx + sx, ny + sy) && !free(cx + sx, cy + sy))
-                        || (free(nx - sx, ny - sy) && !free(cx - sx, cy - sy))
-                    {
+                    } else if (f(n, left) && !f(c, left)) || (f(n, right) && !f(c, right)) {
                         FOUND | 1
                     } else {
                         // one step more than the cell ahead, or a run too long for one entry
-                        let ahead = table[4 * grid.index(Cell::new(nx, ny)) + q];
+                        let ahead = table[4 * (y * w + x).wrapping_add_signed(step) + q];
                         let steps = ahead & LIMIT;
                         if steps == LIMIT || (ahead & FOUND == 0 && steps + 1 == LIMIT) {
                             LIMIT
@@ -147,36 +155,70 @@ impl Jumps {
 pub struct Jps {
     /// `None` when the model's moves are not the uniform graph: A* answers then.
     scans: Option<Jumps>,
-    nodes: Vec<Node>,
+    nodes: Vec<Record>,
     open: GridQueue,
     generation: u32,
     astar: Option<AStar>,
 }
 
-/// Whether every free-move mask of the model is the standard no-corner-cutting one of its
-/// free cells: straight moves between free cells, diagonal moves whose 2x2 block is free.
-fn uniform_moves(model: &CollisionModel) -> bool {
-    let grid = model.grid();
-    (0..grid.cell_count()).all(|i| {
-        let c = grid.cell(i);
-        let free = |dx: i64, dy: i64| model.is_free_cell(Cell::new(c.x + dx, c.y + dy));
-        let mut mask = 0u8;
-        if free(0, 0) {
-            for (k, &(dx, dy)) in DIRECTIONS.iter().enumerate() {
-                if free(dx, dy) && (dx == 0 || dy == 0 || (free(dx, 0) && free(0, dy))) {
-                    mask |= 1 << k;
-                }
+/// The free cells of a model with a blocked border one cell wide, so that every neighbour of
+/// a cell of the map has an index.
+struct Padded {
+    width: usize,
+    height: usize,
+    cells: Vec<bool>,
+}
+
+impl Padded {
+    fn new(model: &CollisionModel) -> Self {
+        let (width, height) = (model.grid().width(), model.grid().height());
+        let mut cells = vec![false; (width + 2) * (height + 2)];
+        for y in 0..height {
+            for x in 0..width {
+                cells[(y + 1) * (width + 2) + x + 1] = model.is_free_cell(Cell::new(x as i64, y as i64));
             }
         }
-        mask == model.move_mask_of(i)
-    })
+        Self { width, height, cells }
+    }
+
+    /// The padded index of map cell `(x, y)`.
+    fn index(&self, x: usize, y: usize) -> usize {
+        (y + 1) * (self.width + 2) + x + 1
+    }
+
+    /// The padded index delta of a move.
+    fn delta(&self, dx: i64, dy: i64) -> isize {
+        dy as isize * (self.width + 2) as isize + dx as isize
+    }
+
+    /// Whether every free-move mask of the model is the standard no-corner-cutting one of its
+    /// free cells: straight moves between free cells, diagonal moves whose 2x2 block is free.
+    fn uniform_moves(&self, model: &CollisionModel) -> bool {
+        let deltas = DIRECTIONS.map(|(dx, dy)| self.delta(dx, dy));
+        (0..self.height).all(|y| {
+            (0..self.width).all(|x| {
+                let c = self.index(x, y);
+                let free = |k: usize| self.cells[c.wrapping_add_signed(deltas[k % 8])];
+                let mut mask = 0u8;
+                if self.cells[c] {
+                    for k in 0..8 {
+                        if free(k) && (k % 2 == 0 || (free(k + 1) && free(k + 7))) {
+                            mask |= 1 << k;
+                        }
+                    }
+                }
+                mask == model.move_mask_of(y * self.width + x)
+            })
+        })
+    }
 }
 
 impl Jps {
     /// Search state for `model`: the uniform-move check and the bit rows, O(cells) once.
     pub fn new(model: &CollisionModel) -> Self {
-        let scans = uniform_moves(model).then(|| Jumps::new(model));
-        let nodes = if scans.is_some() { vec![Node::default(); model.grid().cell_count()] } else { Vec::new() };
+        let free = Padded::new(model);
+        let scans = free.uniform_moves(model).then(|| Jumps::new(&free));
+        let nodes = if scans.is_some() { vec![[0; 5]; model.grid().cell_count()] } else { Vec::new() };
         Self { scans, nodes, open: GridQueue::default(), generation: 0, astar: None }
     }
 
@@ -189,7 +231,7 @@ impl Jps {
     fn next_generation(&mut self) -> u32 {
         if self.generation >= u32::MAX - 2 {
             for node in &mut self.nodes {
-                node.stamp = 0;
+                node[STAMP] = 0;
             }
             self.generation = 0;
         }
@@ -225,14 +267,14 @@ impl Jps {
         let nodes = &mut self.nodes;
         let open = &mut self.open;
         open.clear();
-        nodes[s] = Node { g: Octile::default(), parent: NONE, stamp: open_stamp, dir: ANY };
+        nodes[s] = record(Octile::default(), NONE, open_stamp, ANY);
         let h = |x: usize, y: usize| Octile::between(x.abs_diff(target.0) as u32, y.abs_diff(target.1) as u32);
         open.push(h(start.x as usize, start.y as usize).value(), 0.0, s as u32);
         let mut expanded = 0;
         while let Some(index) = open.pop() {
             let i = index as usize;
             let node = nodes[i];
-            if node.stamp == closed_stamp {
+            if node[STAMP] == closed_stamp {
                 continue;
             }
             if expanded % POLL_EVERY == 0 {
@@ -240,14 +282,14 @@ impl Jps {
                     return none(SearchStatus::Stopped(why), expanded);
                 }
             }
-            nodes[i].stamp = closed_stamp;
+            nodes[i][STAMP] = closed_stamp;
             expanded += 1;
             if i == t {
                 let cells = trace(nodes, width, t);
                 return GridPath { status: SearchStatus::Found, length: cell_path_length(&cells), cells, expanded };
             }
             let (x, y) = (i % width, i / width);
-            let mut dirs = successors(model, &deltas, i, node.dir) & model.move_mask_of(i);
+            let mut dirs = successors(model, &deltas, i, node[DIR] as u8) & model.move_mask_of(i);
             while dirs != 0 {
                 let k = dirs.trailing_zeros() as usize;
                 dirs &= dirs - 1;
@@ -260,7 +302,7 @@ impl Jps {
                 let Some(steps) = steps else { continue };
                 let j = i.wrapping_add_signed(deltas[k] * steps as isize);
                 let next = &mut nodes[j];
-                if next.stamp == closed_stamp {
+                if next[STAMP] == closed_stamp {
                     continue;
                 }
                 let step = if k % 2 == 0 {
@@ -268,12 +310,12 @@ impl Jps {
                 } else {
                     Octile { straight: 0, diagonal: steps as u32 }
                 };
-                let ng = node.g.plus(step);
+                let ng = cost(&node).plus(step);
                 let g = ng.value();
-                if next.stamp == open_stamp && g >= next.g.value() {
+                if next[STAMP] == open_stamp && g >= cost(next).value() {
                     continue;
                 }
-                *next = Node { g: ng, parent: index, stamp: open_stamp, dir: k as u8 };
+                *next = record(ng, index, open_stamp, k as u8);
                 let (nx, ny) = (
                     x.wrapping_add_signed(dx as isize * steps as isize),
                     y.wrapping_add_signed(dy as isize * steps as isize),
@@ -345,12 +387,12 @@ fn diagonal_jump(
 }
 
 /// The cells from the start to `goal`: the jump points, with the unit moves between them.
-fn trace(nodes: &[Node], width: usize, goal: usize) -> Vec<Cell> {
+fn trace(nodes: &[Record], width: usize, goal: usize) -> Vec<Cell> {
     let cell = |i: usize| Cell::new((i % width) as i64, (i / width) as i64);
     let mut points = vec![cell(goal)];
     let mut i = goal;
-    while nodes[i].parent != NONE {
-        i = nodes[i].parent as usize;
+    while nodes[i][PARENT] != NONE {
+        i = nodes[i][PARENT] as usize;
         points.push(cell(i));
     }
     points.reverse();
