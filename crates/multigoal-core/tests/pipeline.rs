@@ -14,7 +14,7 @@ use multigoal_core::termination::{Stop, Termination};
 use multigoal_core::verify::plan::check_plan;
 use multigoal_core::{Cell, OccupancyGrid};
 
-const PLANNERS: [Planner; 4] = [Planner::Bnm, Planner::AStar, Planner::Theta, Planner::Exact];
+const PLANNERS: [Planner; 5] = [Planner::Bnm, Planner::AStar, Planner::Jps, Planner::Theta, Planner::Exact];
 const ENHANCEMENTS: [Enhance; 3] = [Enhance::None, Enhance::Pem, Enhance::Taut];
 
 /// A map and goals on it (free at every clearance tested).
@@ -108,9 +108,9 @@ fn every_planner_and_enhancement_gives_a_checked_plan() {
 
 #[test]
 fn without_a_fallback_every_segment_is_planned_by_the_planner_asked_for() {
-    // A*, Theta* and the exact planner are complete: on connected goals they never fail.
+    // A*, JPS, Theta* and the exact planner are complete: on connected goals they never fail.
     for case in CASES {
-        for planner in [Planner::AStar, Planner::Theta, Planner::Exact] {
+        for planner in [Planner::AStar, Planner::Jps, Planner::Theta, Planner::Exact] {
             let settings = TourSettings { planner, fallback: None, ..TourSettings::default() };
             let (grid, problem) = problem(case, 0.5, settings);
             let plan = plan_tour(&problem, &Termination::never()).expect("a plan");
@@ -120,6 +120,27 @@ fn without_a_fallback_every_segment_is_planned_by_the_planner_asked_for() {
                 assert_eq!(s.planner, planner.name(), "{what}");
             }
             assert_checked(&grid, 0.5, &plan, &what);
+        }
+    }
+}
+
+#[test]
+fn jps_segments_are_as_long_as_astar_segments() {
+    for case in CASES {
+        for clearance in [0.0, 0.5] {
+            let plan = |planner| {
+                let settings =
+                    TourSettings { order: Order::Given, planner, enhance: Enhance::None, ..TourSettings::default() };
+                let (grid, problem) = problem(case, clearance, settings);
+                let plan = plan_tour(&problem, &Termination::never()).expect("a plan");
+                assert_checked(&grid, clearance, &plan, &format!("{}, clearance {clearance}, {planner:?}", case.name));
+                plan
+            };
+            let (a, j) = (plan(Planner::AStar), plan(Planner::Jps));
+            for (sa, sj) in a.robots[0].segments.iter().zip(&j.robots[0].segments) {
+                assert_eq!(sa.status, sj.status, "{}, clearance {clearance}", case.name);
+                assert!((sa.length - sj.length).abs() < 1e-9, "{}: {} vs {}", case.name, sa.length, sj.length);
+            }
         }
     }
 }

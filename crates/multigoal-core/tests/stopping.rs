@@ -13,6 +13,7 @@ use multigoal_core::options::Planner;
 use multigoal_core::segment::astar::AStar;
 use multigoal_core::segment::bnm::{Bnm, BnmStatus};
 use multigoal_core::segment::exact::{exact_path_with, ExactStatus};
+use multigoal_core::segment::jps::Jps;
 use multigoal_core::segment::planners::SegmentPlanners;
 use multigoal_core::segment::tangent::convex_corners;
 use multigoal_core::segment::theta::theta_star_until;
@@ -45,6 +46,9 @@ fn stopped_grid_and_any_angle_searches_say_so() {
     assert_eq!(found.status, SearchStatus::Stopped(Stop::TimeLimit));
     assert!(found.cells.is_empty());
     assert_eq!(AStar::new(n).find_path(&model, FROM, TO, &Termination::never()).status, SearchStatus::Found);
+    let found = Jps::new(&model).find_path(&model, FROM, TO, &stopped());
+    assert_eq!(found.status, SearchStatus::Stopped(Stop::TimeLimit));
+    assert_eq!(Jps::new(&model).find_path(&model, FROM, TO, &Termination::never()).status, SearchStatus::Found);
     assert_eq!(theta_star_until(&model, FROM, TO, &stopped()).status, SearchStatus::Stopped(Stop::TimeLimit));
     let bnm = Bnm::new(n).find_path(&model, FROM, TO, PotentialKind::DEFAULT, &stopped());
     assert_eq!(bnm.status, BnmStatus::Stopped(Stop::TimeLimit));
@@ -65,7 +69,7 @@ fn the_exact_planner_tells_its_own_time_limit_from_a_stop() {
     let tour = TourSettings { exact: hurried, ..TourSettings::default() };
     let raw = planners.run(Planner::Exact, &tour, FROM, TO, &Termination::never());
     assert_eq!(raw, Err(Failure::PlannerTimeLimit { planner: Planner::Exact, limit_ms: 1e-9 }));
-    for planner in [Planner::Bnm, Planner::AStar, Planner::Theta, Planner::Exact] {
+    for planner in [Planner::Bnm, Planner::AStar, Planner::Jps, Planner::Theta, Planner::Exact] {
         let raw = planners.run(planner, &TourSettings::default(), FROM, TO, &stopped());
         assert_eq!(raw, Err(Failure::Stopped(Stop::TimeLimit)), "{planner:?}");
     }
