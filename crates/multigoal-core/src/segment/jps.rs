@@ -16,10 +16,11 @@
 //!   forced neighbour; a diagonal jump stops at the goal or at a cell from which a straight
 //!   jump in either of its two components finds something.
 //!
-//! Straight jumps read 64 cells per step from bit rows of the free cells (padded by a blocked
-//! border, and kept mirrored and transposed so that every direction is a scan toward higher
-//! bits). The path is expanded between jump points into the usual chain of unit moves, so the
-//! rest of the pipeline (enhancement, checker) sees an ordinary cell path.
+//! Straight jumps are table lookups: per cell and straight direction, the steps to the next
+//! jump point or to the wall (the straight half of JPS+), each row or column filled the first
+//! time a search looks along it. The path is expanded between jump points into the usual
+//! chain of unit moves, so the rest of the pipeline (enhancement, checker) sees an ordinary
+//! cell path.
 //!
 //! A model whose free moves are not this graph (clearance 0, which lets a diagonal touch a
 //! corner, or a clearance whose move masks differ from the rule above anywhere) is searched by
@@ -64,61 +65,84 @@ const FOUND: u16 = 1 << 15;
 /// free steps without a stop, the lookup continuing at the cell that far ahead.
 const LIMIT: u16 = FOUND - 1;
 
-/// The straight jumps of every free cell, precomputed (the straight half of JPS+): per cell
-/// and straight direction (east, south, west, north: [`DIRECTIONS`] index `k / 2`), the
-/// steps to the first cell with a forced neighbour (with [`FOUND`]) or the free steps before
-/// a blocked cell (without). A jump is then a lookup and a check whether the goal lies on the
-/// run; a diagonal jump makes two per step.
+/// The straight jumps of the free cells (the straight half of JPS+): per cell and straight
+/// direction (east, south, west, north: [`DIRECTIONS`] index `k / 2`), the steps to the first
+/// cell with a forced neighbour (with [`FOUND`]) or the free steps before a blocked cell
+/// (without). A jump is then a lookup and a check whether the goal lies on the run; a diagonal
+/// jump makes two per step. Each line (a row for east and west, a column for south and north)
+/// is filled the first time a search looks along it, so a one-off query pays for the lines it
+/// crosses, not for the map.
 #[derive(Debug, Clone)]
 struct Jumps {
     width: usize,
     height: usize,
     table: Vec<u16>,
+    /// Per row, bit `q` set when the row's entries of direction `q` (0 or 2) are filled.
+    rows: Vec<u8>,
+    /// Per column, the same for directions 1 and 3.
+    columns: Vec<u8>,
 }
 
 impl Jumps {
-    fn new(free: &Padded) -> Self {
-        let (w, h) = (free.width, free.height);
-        let mut table = vec![0u16; 4 * w * h];
-        for q in 0..4 {
-            let (dx, dy) = DIRECTIONS[2 * q];
-            let ahead = free.delta(dx, dy);
-            // the two sides, perpendicular to the direction
-            let (left, right) = (free.delta(-dy, dx), free.delta(dy, -dx));
-            let step = dy as isize * w as isize + dx as isize;
-            // visit each cell after the one ahead of it
-            let xs: Vec<usize> = if dx > 0 { (0..w).rev().collect() } else { (0..w).collect() };
-            let ys: Vec<usize> = if dy > 0 { (0..h).rev().collect() } else { (0..h).collect() };
-            for &y in &ys {
-                for &x in &xs {
-                    let c = free.index(x, y);
-                    let n = c.wrapping_add_signed(ahead);
-                    let f = |p: usize, d: isize| free.cells[p.wrapping_add_signed(d)];
-                    let entry = if !free.cells[c] || !free.cells[n] {
-                        0
-                    } else if (f(n, left) && !f(c, left)) || (f(n, right) && !f(c, right)) {
-                        FOUND | 1
-                    } else {
-                        // one step more than the cell ahead, or a run too long for one entry
-                        let ahead = table[4 * (y * w + x).wrapping_add_signed(step) + q];
-                        let steps = ahead & LIMIT;
-                        if steps == LIMIT || (ahead & FOUND == 0 && steps + 1 == LIMIT) {
-                            LIMIT
-                        } else {
-                            ahead + 1
-                        }
-                    };
-                    table[4 * (y * w + x) + q] = entry;
-                }
-            }
+    fn new(width: usize, height: usize) -> Self {
+        Self { width, height, table: vec![0; 4 * width * height], rows: vec![0; height], columns: vec![0; width] }
+    }
+
+    /// Fills the entries of direction `q` along the line through `(x, y)` unless done.
+    #[inline]
+    fn ensure(&mut self, model: &CollisionModel, q: usize, x: usize, y: usize) {
+        let (done, line) = if q % 2 == 0 { (&mut self.rows[y], y) } else { (&mut self.columns[x], x) };
+        if *done & (1 << q) == 0 {
+            *done |= 1 << q;
+            self.fill(model, q, line);
         }
-        Self { width: w, height: h, table }
+    }
+
+    /// The entries of direction `q` along row or column `line`, each cell after the one ahead.
+    fn fill(&mut self, model: &CollisionModel, q: usize, line: usize) {
+        let (w, h) = (self.width, self.height);
+        let (dx, dy) = DIRECTIONS[2 * q];
+        let (sx, sy) = (-dy, dx);
+        let free = |x: i64, y: i64| model.is_free_cell(Cell::new(x, y));
+        let len = if dx == 0 { h } else { w };
+        for t in 0..len {
+            // the first cell visited is the last one in the direction of travel
+            let along = if dx + dy > 0 { len - 1 - t } else { t };
+            let (x, y) = if dx == 0 { (line, along) } else { (along, line) };
+            let (cx, cy) = (x as i64, y as i64);
+            let (nx, ny) = (cx + dx, cy + dy);
+            let entry = if !free(cx, cy) || !free(nx, ny) {
+                0
+            } else if (free(nx + sx, ny + sy) && !free(cx + sx, cy + sy))
+                || (free(nx - sx, ny - sy) && !free(cx - sx, cy - sy))
+            {
+                FOUND | 1
+            } else {
+                // one step more than the cell ahead, or a run too long for one entry
+                let ahead = self.table[4 * (ny as usize * w + nx as usize) + q];
+                let steps = ahead & LIMIT;
+                if steps == LIMIT || (ahead & FOUND == 0 && steps + 1 == LIMIT) {
+                    LIMIT
+                } else {
+                    ahead + 1
+                }
+            };
+            self.table[4 * (y * w + x) + q] = entry;
+        }
     }
 
     /// The next jump point from cell `i` at `(x, y)` in straight direction `k`: its distance
     /// in cells (the goal counts as one), `None` if a blocked cell comes first.
     #[inline]
-    fn straight(&self, i: usize, x: usize, y: usize, k: usize, goal: (usize, usize)) -> Option<usize> {
+    fn straight(
+        &mut self,
+        model: &CollisionModel,
+        i: usize,
+        x: usize,
+        y: usize,
+        k: usize,
+        goal: (usize, usize),
+    ) -> Option<usize> {
         let goal_at = match k {
             0 => (goal.1 == y && goal.0 > x).then(|| goal.0 - x),
             2 => (goal.0 == x && goal.1 > y).then(|| goal.1 - y),
@@ -126,6 +150,7 @@ impl Jumps {
             _ => (goal.0 == x && goal.1 < y).then(|| y - goal.1),
         };
         let q = k / 2;
+        self.ensure(model, q, x, y);
         let mut entry = self.table[4 * i + q];
         let mut base = 0;
         loop {
@@ -149,7 +174,7 @@ impl Jumps {
     }
 }
 
-/// Reusable jump point search over one collision model: the bit rows of its free cells and
+/// Reusable jump point search over one collision model: the jump tables of its free cells and
 /// the search records, built once ([`Jps::new`]) and reused across queries.
 #[derive(Debug, Clone)]
 pub struct Jps {
@@ -161,63 +186,42 @@ pub struct Jps {
     astar: Option<AStar>,
 }
 
-/// The free cells of a model with a blocked border one cell wide, so that every neighbour of
-/// a cell of the map has an index.
-struct Padded {
-    width: usize,
-    height: usize,
-    cells: Vec<bool>,
+/// Whether every free-move mask of the model is the standard no-corner-cutting one of its
+/// free cells: straight moves between free cells, diagonal moves whose 2x2 block is free.
+///
+/// At clearance 0.5 it always is, without looking: a cell centre is free iff its cell is not
+/// blocked (the nearest blocked square is at least 0.5 away), a straight move between free
+/// cells stays 0.5 from every blocked square, and a diagonal move passes through the corner
+/// shared by its two side cells (so needs both free) and otherwise stays at least
+/// sqrt(0.5) > 0.5 from every square outside its 2x2 block.
+fn uniform_moves(model: &CollisionModel) -> bool {
+    model.clearance() == 0.5 || masks_are_uniform(model)
 }
 
-impl Padded {
-    fn new(model: &CollisionModel) -> Self {
-        let (width, height) = (model.grid().width(), model.grid().height());
-        let mut cells = vec![false; (width + 2) * (height + 2)];
-        for y in 0..height {
-            for x in 0..width {
-                cells[(y + 1) * (width + 2) + x + 1] = model.is_free_cell(Cell::new(x as i64, y as i64));
+/// [`uniform_moves`] by looking at every cell.
+fn masks_are_uniform(model: &CollisionModel) -> bool {
+    let grid = model.grid();
+    (0..grid.cell_count()).all(|i| {
+        let c = grid.cell(i);
+        let free = |dx: i64, dy: i64| model.is_free_cell(Cell::new(c.x + dx, c.y + dy));
+        let mut mask = 0u8;
+        if free(0, 0) {
+            for (k, &(dx, dy)) in DIRECTIONS.iter().enumerate() {
+                if free(dx, dy) && (dx == 0 || dy == 0 || (free(dx, 0) && free(0, dy))) {
+                    mask |= 1 << k;
+                }
             }
         }
-        Self { width, height, cells }
-    }
-
-    /// The padded index of map cell `(x, y)`.
-    fn index(&self, x: usize, y: usize) -> usize {
-        (y + 1) * (self.width + 2) + x + 1
-    }
-
-    /// The padded index delta of a move.
-    fn delta(&self, dx: i64, dy: i64) -> isize {
-        dy as isize * (self.width + 2) as isize + dx as isize
-    }
-
-    /// Whether every free-move mask of the model is the standard no-corner-cutting one of its
-    /// free cells: straight moves between free cells, diagonal moves whose 2x2 block is free.
-    fn uniform_moves(&self, model: &CollisionModel) -> bool {
-        let deltas = DIRECTIONS.map(|(dx, dy)| self.delta(dx, dy));
-        (0..self.height).all(|y| {
-            (0..self.width).all(|x| {
-                let c = self.index(x, y);
-                let free = |k: usize| self.cells[c.wrapping_add_signed(deltas[k % 8])];
-                let mut mask = 0u8;
-                if self.cells[c] {
-                    for k in 0..8 {
-                        if free(k) && (k % 2 == 0 || (free(k + 1) && free(k + 7))) {
-                            mask |= 1 << k;
-                        }
-                    }
-                }
-                mask == model.move_mask_of(y * self.width + x)
-            })
-        })
-    }
+        mask == model.move_mask_of(i)
+    })
 }
 
 impl Jps {
-    /// Search state for `model`: the uniform-move check and the bit rows, O(cells) once.
+    /// Search state for `model`: the uniform-move check (none at clearance 0.5, O(cells)
+    /// otherwise) and zeroed records and jump tables, filled as searches need them.
     pub fn new(model: &CollisionModel) -> Self {
-        let free = Padded::new(model);
-        let scans = free.uniform_moves(model).then(|| Jumps::new(&free));
+        let (w, h) = (model.grid().width(), model.grid().height());
+        let scans = uniform_moves(model).then(|| Jumps::new(w, h));
         let nodes = if scans.is_some() { vec![[0; 5]; model.grid().cell_count()] } else { Vec::new() };
         Self { scans, nodes, open: GridQueue::default(), generation: 0, astar: None }
     }
@@ -259,7 +263,7 @@ impl Jps {
         }
         let open_stamp = self.next_generation();
         let closed_stamp = open_stamp + 1;
-        let Some(scans) = &self.scans else { unreachable!("checked above") };
+        let Some(scans) = self.scans.as_mut() else { unreachable!("checked above") };
         let width = grid.width();
         let deltas = index_deltas(width);
         let target = (goal.x as usize, goal.y as usize);
@@ -295,7 +299,7 @@ impl Jps {
                 dirs &= dirs - 1;
                 let (dx, dy) = DIRECTIONS[k];
                 let steps = if k % 2 == 0 {
-                    scans.straight(i, x, y, k, target)
+                    scans.straight(model, i, x, y, k, target)
                 } else {
                     diagonal_jump(model, scans, &deltas, (i, x, y), k, target)
                 };
@@ -360,7 +364,7 @@ fn successors(model: &CollisionModel, deltas: &[isize; 8], i: usize, dir: u8) ->
 #[inline]
 fn diagonal_jump(
     model: &CollisionModel,
-    scans: &Jumps,
+    scans: &mut Jumps,
     deltas: &[isize; 8],
     (i, x, y): (usize, usize, usize),
     k: usize,
@@ -377,8 +381,8 @@ fn diagonal_jump(
         y = y.wrapping_add_signed(dy as isize);
         steps += 1;
         if (x, y) == goal
-            || scans.straight(at, x, y, horizontal, goal).is_some()
-            || scans.straight(at, x, y, vertical, goal).is_some()
+            || scans.straight(model, at, x, y, horizontal, goal).is_some()
+            || scans.straight(model, at, x, y, vertical, goal).is_some()
         {
             return Some(steps);
         }
@@ -470,7 +474,7 @@ mod tests {
 
     #[test]
     fn long_open_rows_cross_word_boundaries() {
-        // 150 columns: the straight scans read several 64-bit words per row
+        // 150 columns: long straight runs and a wall end in the middle
         let open = ".".repeat(150);
         let mut wall = ".".repeat(150);
         wall.replace_range(70..71, "@");
@@ -523,6 +527,17 @@ mod tests {
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(2000))]
+        /// The reason clearance 0.5 needs no look at the masks.
+        #[test]
+        fn half_cell_clearance_has_uniform_moves(
+            (w, h, cells) in (1usize..12, 1usize..12).prop_flat_map(|(w, h)| (
+                Just(w), Just(h), proptest::collection::vec(proptest::bool::weighted(0.35), w * h),
+            )),
+        ) {
+            let m = CollisionModel::new(Arc::new(OccupancyGrid::new(w, h, cells, 1000).unwrap()), 0.5).unwrap();
+            prop_assert!(masks_are_uniform(&m));
+        }
+
         #[test]
         fn jps_lengths_equal_the_distance_field(
             (w, h, cells, s, t) in (1usize..20, 1usize..20).prop_flat_map(|(w, h)| (
