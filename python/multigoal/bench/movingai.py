@@ -156,9 +156,9 @@ def astar_tasks(p: Params) -> list[Task]:
 
 def astar_run(task: Task) -> list[Row]:
     """One query by multigoal's A* (through the Python API, and the core alone in the Rust peer
-    binary), by the core's jump point search (in the peer binary) and by each installed peer: seconds (best of :data:`REPEATS` for ours and the Rust
-    crate), length, its match with the scenario's optimum; multigoal's path goes through the
-    checker too."""
+    binary), by the core's jump point search (in the peer binary) and by each installed peer:
+    seconds (best of :data:`REPEATS` for ours and the Rust crate), length, its match with the
+    scenario's optimum; multigoal's path goes through the checker too."""
     from .. import api
 
     grid = movingai_map(task["data"], task["map"])
