@@ -40,7 +40,7 @@ def test_paper_suites(tmp_path: Path, suite: str, rows: int, capsys: pytest.Capt
 
 
 @needs_data
-@pytest.mark.parametrize("suite,rows", [("bnm", 2), ("astar", 5), ("quality", 5), ("fleet", 2), ("scale", 2),
+@pytest.mark.parametrize("suite,rows", [("bnm", 2), ("astar", 6), ("quality", 5), ("fleet", 2), ("scale", 2),
                                         ("tsplib", 5)])
 def test_data_suites(tmp_path: Path, suite: str, rows: int) -> None:
     got = _run(tmp_path, suite)

@@ -11,6 +11,7 @@ from __future__ import annotations
 CASES: dict[str, tuple[str, list[str]]] = {
     "paper-bnm": ("paper-48x44.map", ["--random-goals", "8", "--seed", "1"]),
     "paper-astar": ("paper-48x44.map", ["--random-goals", "8", "--seed", "1", "--planner", "astar"]),
+    "paper-jps": ("paper-48x44.map", ["--random-goals", "8", "--seed", "1", "--planner", "jps"]),
     "paper-theta": ("paper-48x44.map", ["--random-goals", "8", "--seed", "1", "--planner", "theta"]),
     "paper-exact": ("paper-48x44.map", ["--random-goals", "6", "--seed", "2", "--planner", "exact"]),
     "paper-taut": ("paper-48x44.map", ["--random-goals", "6", "--seed", "3", "--enhance", "taut"]),
