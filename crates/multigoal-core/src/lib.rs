@@ -10,7 +10,8 @@
 //!    and distance fields.
 //! 2. [`problem`]: goals, starts and options checked once against the map.
 //! 3. [`order`]: goal ordering (GA, Held-Karp, local search) and fleet allocation.
-//! 4. [`segment`]: the planners between two goals (A*, the BNM, Theta*, the exact planner).
+//! 4. [`segment`]: the planners between two goals (A*, jump point search, the BNM, Theta*, the
+//!    exact planner).
 //! 5. [`enhance`]: path shortening (PEM, taut).
 //! 6. [`fleet`]: timing of several robots in space-time, conflict-free.
 //! 7. [`verify`]: the independent checkers of plans and fleets.
@@ -20,7 +21,7 @@
 //! [`pipeline`] is the orchestrator, the only module that knows every stage. Shared leaf
 //! modules: [`cell`] (coordinates), [`error`], [`options`] (every option, defined once),
 //! [`settings`] (their parsed values), [`termination`] (deadline and cancel flag), [`queue`]
-//! (the search queue key) and [`solution`] (what a plan is).
+//! (the search queue keys) and [`solution`] (what a plan is).
 #![deny(missing_docs)]
 
 pub mod cell;

@@ -1,5 +1,6 @@
 //! The priority-queue keys of the best-first searches: a float cost ordered for a min-heap
-//! ([`MinCost`]), and the packed integer key of the grid searches ([`GridKey`]).
+//! ([`MinCost`]), and the packed integer keys of the grid searches ([`GridQueue`]) over exact
+//! octile lengths ([`Octile`]).
 
 use std::cmp::Ordering;
 use std::cmp::Reverse;
