@@ -8,10 +8,11 @@
 //! after `generations` generations or `stall` generations without improvement; 0 for either
 //! means a budget that grows with the number of goals (see [`GaSettings::budget`]).
 
+use rand::distr::{Bernoulli, Distribution};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use crate::error::Result;
+use crate::error::{PlanError, Result};
 use crate::order::matrix::DistanceMatrix;
 use crate::settings::GaSettings;
 use crate::termination::Termination;
@@ -22,6 +23,14 @@ const IMPROVEMENT_EPS: f64 = 1e-12;
 
 /// Probability that a mutation is an inversion (else a swap).
 const INVERSION_RATE: f64 = 0.5;
+
+/// Most genes (goals after goal 0) for which the shortest length a chromosome can have is
+/// found by enumeration before the run, so that the run can end as soon as it is reached (see
+/// [`shortest_length`]); 8! orders at most, pruned, well under the cost of the stall rule.
+const ENUMERATED_GENES: usize = 8;
+
+/// Elites up to this many are picked by insertion; more by a partial selection.
+const INSERTION_ELITES: usize = 8;
 
 /// The population: `size` chromosomes of `m` genes each, stored flat, with their lengths.
 struct Population {
@@ -35,11 +44,41 @@ impl Population {
         &self.genes[i * self.m..(i + 1) * self.m]
     }
 
-    /// Indices sorted by length, shortest first.
-    fn ranking(&self) -> Vec<usize> {
-        let mut idx: Vec<usize> = (0..self.lengths.len()).collect();
-        idx.sort_by(|&a, &b| self.lengths[a].total_cmp(&self.lengths[b]).then(a.cmp(&b)));
-        idx
+    /// Whether individual `a` ranks before `b`: shorter, or as long with the lower index.
+    fn before(&self, a: usize, b: usize) -> bool {
+        self.lengths[a].total_cmp(&self.lengths[b]).then(a.cmp(&b)).is_lt()
+    }
+
+    /// The first `k` individuals by rank (shortest first, ties to the lower index) into
+    /// `out`, which holds `0..size` or any arrangement of it on return; no allocation.
+    fn best_into(&self, k: usize, out: &mut [usize]) {
+        if k <= INSERTION_ELITES {
+            let mut filled = 0;
+            for i in 0..self.lengths.len() {
+                if filled == k && !self.before(i, out[k - 1]) {
+                    continue;
+                }
+                let mut at = filled.min(k - 1);
+                while at > 0 && self.before(i, out[at - 1]) {
+                    out[at] = out[at - 1];
+                    at -= 1;
+                }
+                out[at] = i;
+                filled = (filled + 1).min(k);
+            }
+        } else {
+            for (i, slot) in out.iter_mut().enumerate() {
+                *slot = i;
+            }
+            let cmp = |&a: &usize, &b: &usize| self.lengths[a].total_cmp(&self.lengths[b]).then(a.cmp(&b));
+            out.select_nth_unstable_by(k - 1, cmp);
+            out[..k].sort_unstable_by(cmp);
+        }
+    }
+
+    /// The best individual: shortest, ties to the lower index.
+    fn best(&self) -> usize {
+        (1..self.lengths.len()).fold(0, |best, i| if self.before(i, best) { i } else { best })
     }
 }
 
@@ -52,29 +91,102 @@ fn length_of(genes: &[usize], d: &[f64], n: usize) -> f64 {
     d[first] + genes.windows(2).map(|w| d[w[0] * n + w[1]]).sum::<f64>() + d[last * n]
 }
 
-/// Order crossover (OX1): a random slice of `a` stays in place, the other slots take the
-/// remaining goals in `b`'s order.
-fn order_crossover(a: &[usize], b: &[usize], rng: &mut ChaCha8Rng, taken: &mut [bool], child: &mut [usize]) {
+/// The shortest [`length_of`] over every chromosome of `m = n - 1` genes, rounding included,
+/// by a pruned enumeration; `None` when it is not found cheaply: more than
+/// [`ENUMERATED_GENES`] genes, or a distance that is negative or NaN (the pruning needs sums
+/// that never decrease).
+///
+/// The sums are formed exactly as [`length_of`] forms them, so a chromosome whose length
+/// equals this value is as short as any can be: no later child can rank before it.
+fn shortest_length(d: &[f64], n: usize) -> Option<f64> {
+    /// Extends `genes[..k]` (legs summed in `inner`, the first leg from goal 0 in `head`).
+    fn extend(genes: &mut [usize], k: usize, head: f64, inner: f64, d: &[f64], n: usize, best: &mut f64) {
+        let m = genes.len();
+        let last = genes[k - 1];
+        if k == m {
+            *best = best.min(head + inner + d[last * n]);
+            return;
+        }
+        for i in k..m {
+            genes.swap(k, i);
+            let next = inner + d[last * n + genes[k]];
+            // sums of non-negative legs never decrease, rounding included
+            if head + next < *best {
+                extend(genes, k + 1, head, next, d, n, best);
+            }
+            genes.swap(k, i);
+        }
+    }
+    let m = n.checked_sub(1)?;
+    if m == 0 || m > ENUMERATED_GENES || d.iter().any(|x| x.is_nan() || *x < 0.0) {
+        return None;
+    }
+    // the empty sum, as `length_of` starts its own
+    let zero = std::iter::empty::<f64>().sum::<f64>();
+    let mut genes: Vec<usize> = (1..n).collect();
+    let mut best = f64::INFINITY;
+    for i in 0..m {
+        genes.swap(0, i);
+        let head = d[genes[0]];
+        extend(&mut genes, 1, head, zero, d, n, &mut best);
+        genes.swap(0, i);
+    }
+    Some(best)
+}
+
+/// Order crossover (OX1) of `a` and `b` on the slice `i..=j`: the slice of `a` stays in place,
+/// the other slots take the remaining goals in `b`'s order. `taken` has a flag per goal and
+/// `rest` room for `m` genes.
+fn order_crossover(
+    a: &[usize],
+    b: &[usize],
+    (i, j): (usize, usize),
+    taken: &mut [bool],
+    rest: &mut [usize],
+    child: &mut [usize],
+) {
     let m = a.len();
-    let (mut i, mut j) = (rng.random_range(0..m), rng.random_range(0..m));
-    if i > j {
-        std::mem::swap(&mut i, &mut j);
-    }
     taken.fill(false);
-    for k in i..=j {
-        child[k] = a[k];
-        taken[a[k]] = true;
+    child[i..=j].copy_from_slice(&a[i..=j]);
+    for &g in &a[i..=j] {
+        taken[g] = true;
     }
-    let mut fill = b.iter().copied().filter(|&g| !taken[g]);
-    for k in (0..i).chain(j + 1..m) {
-        child[k] = fill.next().unwrap_or(0);
+    // the goals of b outside the slice, in b's order, without a branch per goal
+    let mut count = 0;
+    for &g in b {
+        rest[count] = g;
+        count += usize::from(!taken[g]);
+    }
+    debug_assert_eq!(count, m - (j + 1 - i));
+    child[..i].copy_from_slice(&rest[..i]);
+    child[j + 1..].copy_from_slice(&rest[i..count]);
+}
+
+/// The random draws of one generation, each a distribution made once per run.
+struct Draws {
+    crossover: Bernoulli,
+    mutation: Bernoulli,
+    inversion: Bernoulli,
+}
+
+impl Draws {
+    fn new(s: &GaSettings) -> Result<Self> {
+        let bernoulli = |name: &'static str, p: f64| {
+            Bernoulli::new(p)
+                .map_err(|_| PlanError::InvalidParameter { name, message: format!("{p} is not a probability") })
+        };
+        Ok(Self {
+            crossover: bernoulli("ga_crossover", s.crossover_rate)?,
+            mutation: bernoulli("ga_mutation", s.mutation_rate)?,
+            inversion: bernoulli("ga_mutation", INVERSION_RATE)?,
+        })
     }
 }
 
-fn mutate(genes: &mut [usize], rng: &mut ChaCha8Rng) {
+fn mutate(genes: &mut [usize], rng: &mut ChaCha8Rng, draws: &Draws) {
     let m = genes.len();
     let (mut i, mut j) = (rng.random_range(0..m), rng.random_range(0..m));
-    if rng.random_bool(INVERSION_RATE) {
+    if draws.inversion.sample(rng) {
         if i > j {
             std::mem::swap(&mut i, &mut j);
         }
@@ -84,11 +196,11 @@ fn mutate(genes: &mut [usize], rng: &mut ChaCha8Rng) {
     }
 }
 
-fn tournament(pop: &Population, size: usize, rng: &mut ChaCha8Rng) -> usize {
-    let mut best = rng.random_range(0..pop.lengths.len());
+fn tournament(lengths: &[f64], size: usize, rng: &mut ChaCha8Rng) -> usize {
+    let mut best = rng.random_range(0..lengths.len());
     for _ in 1..size {
-        let other = rng.random_range(0..pop.lengths.len());
-        if pop.lengths[other] < pop.lengths[best] {
+        let other = rng.random_range(0..lengths.len());
+        if lengths[other] < lengths[best] {
             best = other;
         }
     }
@@ -110,66 +222,102 @@ fn random_population(n: usize, size: usize, d: &[f64], rng: &mut ChaCha8Rng) -> 
     Population { genes, lengths, m }
 }
 
-/// One generation: elites copied, the rest bred by tournament, crossover and mutation.
+/// Buffers a run reuses every generation.
+struct Scratch {
+    /// A flag per goal (order crossover).
+    taken: Vec<bool>,
+    /// Genes of the second parent left for the child (order crossover).
+    rest: Vec<usize>,
+    /// Individuals by rank (the elites first).
+    rank: Vec<usize>,
+}
+
+/// One generation: elites copied, the rest bred by tournament, crossover and mutation. A
+/// child that is a copy of a parent, gene for gene, takes the parent's length (the same sum).
+#[allow(clippy::too_many_arguments, reason = "one generation's inputs, outputs and buffers")]
 fn breed(
     pop: &Population,
     next: &mut Population,
     s: &GaSettings,
+    draws: &Draws,
     d: &[f64],
     n: usize,
     rng: &mut ChaCha8Rng,
-    taken: &mut [bool],
+    scratch: &mut Scratch,
 ) {
     let m = pop.m;
-    let rank = pop.ranking();
-    for (slot, &e) in rank.iter().take(s.elitism).enumerate() {
+    if s.elitism > 0 {
+        pop.best_into(s.elitism, &mut scratch.rank);
+    }
+    for (slot, &e) in scratch.rank.iter().take(s.elitism).enumerate() {
         next.genes[slot * m..(slot + 1) * m].copy_from_slice(pop.chromosome(e));
         next.lengths[slot] = pop.lengths[e];
     }
     for slot in s.elitism..s.population {
-        let a = tournament(pop, s.tournament, rng);
-        let b = tournament(pop, s.tournament, rng);
+        let a = tournament(&pop.lengths, s.tournament, rng);
+        let b = tournament(&pop.lengths, s.tournament, rng);
         let child = &mut next.genes[slot * m..(slot + 1) * m];
-        if rng.random_bool(s.crossover_rate) {
-            order_crossover(pop.chromosome(a), pop.chromosome(b), rng, taken, child);
+        let (pa, pb) = (pop.chromosome(a), pop.chromosome(b));
+        let mut known = if draws.crossover.sample(rng) {
+            let (mut i, mut j) = (rng.random_range(0..m), rng.random_range(0..m));
+            if i > j {
+                std::mem::swap(&mut i, &mut j);
+            }
+            order_crossover(pa, pb, (i, j), &mut scratch.taken, &mut scratch.rest, child);
+            if child == pa {
+                Some(pop.lengths[a])
+            } else if child == pb {
+                Some(pop.lengths[b])
+            } else {
+                None
+            }
         } else {
-            child.copy_from_slice(pop.chromosome(a));
+            child.copy_from_slice(pa);
+            Some(pop.lengths[a])
+        };
+        if draws.mutation.sample(rng) {
+            mutate(child, rng, draws);
+            known = None;
         }
-        if rng.random_bool(s.mutation_rate) {
-            mutate(child, rng);
-        }
-        next.lengths[slot] = length_of(child, d, n);
+        next.lengths[slot] = known.unwrap_or_else(|| length_of(child, d, n));
     }
 }
 
 /// The GA tour over the goals of `d`, starting at goal 0; seeded and deterministic. `stop` is
 /// polled once per generation; a stopped run returns the best tour of its last generation.
 ///
+/// On at most [`ENUMERATED_GENES`] + 1 goals the run also ends once its best tour is as short
+/// as any tour can be (found by enumeration): from then on no generation changes the best
+/// tour, so the tour returned is the one the full run would return.
+///
 /// # Errors
 /// [`PlanError::InvalidParameter`] for invalid settings.
-///
-/// [`PlanError::InvalidParameter`]: crate::error::PlanError::InvalidParameter
 pub fn ga_tour(d: &DistanceMatrix, settings: &GaSettings, seed: u64, stop: &Termination) -> Result<Vec<usize>> {
     settings.validate()?;
     let n = d.len();
     if n <= 3 {
         return Ok((0..n).collect());
     }
+    let draws = Draws::new(settings)?;
     let d = d.as_slice();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let mut pop = random_population(n, settings.population, d, &mut rng);
     let mut next = Population { genes: pop.genes.clone(), lengths: pop.lengths.clone(), m: pop.m };
-    let mut taken = vec![false; n];
+    let mut scratch = Scratch { taken: vec![false; n], rest: vec![0; n], rank: vec![0; settings.population] };
+    // an elite keeps the best tour from one generation to the next, so reaching the shortest
+    // length settles the result
+    let shortest = if settings.elitism > 0 { shortest_length(d, n) } else { None };
     let mut best = pop.lengths.iter().copied().fold(f64::INFINITY, f64::min);
+    let mut gen_best = best;
     let mut since = 0;
     let (generations, stall) = settings.budget(n);
     for _ in 0..generations {
-        if stop.stopped() {
+        if stop.stopped() || shortest.is_some_and(|s| gen_best <= s) {
             break;
         }
-        breed(&pop, &mut next, settings, d, n, &mut rng, &mut taken);
+        breed(&pop, &mut next, settings, &draws, d, n, &mut rng, &mut scratch);
         std::mem::swap(&mut pop, &mut next);
-        let gen_best = pop.lengths.iter().copied().fold(f64::INFINITY, f64::min);
+        gen_best = pop.lengths.iter().copied().fold(f64::INFINITY, f64::min);
         if gen_best < best - IMPROVEMENT_EPS {
             best = gen_best;
             since = 0;
@@ -180,9 +328,8 @@ pub fn ga_tour(d: &DistanceMatrix, settings: &GaSettings, seed: u64, stop: &Term
             }
         }
     }
-    let winner = pop.ranking()[0];
     let mut tour = vec![0];
-    tour.extend_from_slice(pop.chromosome(winner));
+    tour.extend_from_slice(pop.chromosome(pop.best()));
     Ok(tour)
 }
 
