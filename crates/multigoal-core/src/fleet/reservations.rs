@@ -138,17 +138,34 @@ impl Reservations {
         for (k, w) in trajectory.iter().enumerate() {
             let until = if k == last { f64::INFINITY } else { trajectory[k + 1].t };
             let to = if k == last { w.p } else { trajectory[k + 1].p };
+            let mut previous = None;
             for p in samples(w.p, to) {
-                self.mark(robot as u32, p, w.t, until);
+                let centre = (p.x.round() as i64, p.y.round() as i64);
+                if previous != Some(centre) {
+                    self.mark(robot as u32, centre, previous, w.t, until);
+                    previous = Some(centre);
+                }
             }
         }
         self.trajectories[robot] = trajectory;
     }
 
-    fn mark(&mut self, robot: u32, p: Point, from: f64, until: f64) {
-        let (cx, cy) = (p.x.round() as i64, p.y.round() as i64);
-        for y in (cy - self.reach).max(0)..=(cy + self.reach).min(self.height as i64 - 1) {
-            for x in (cx - self.reach).max(0)..=(cx + self.reach).min(self.width as i64 - 1) {
+    /// Lists the robot near the cells within `reach` of the cell `(cx, cy)` from `from` to
+    /// `until`, leaving out those within `reach` of `skip`: the previous sample of the same
+    /// piece, which listed them for the same times already. (The centres of a piece's samples
+    /// move monotonically, so a cell near two of them is near every one between.)
+    fn mark(&mut self, robot: u32, (cx, cy): (i64, i64), skip: Option<(i64, i64)>, from: f64, until: f64) {
+        let reach = self.reach;
+        let (x_lo, x_hi) = ((cx - reach).max(0), (cx + reach).min(self.width as i64 - 1));
+        for y in (cy - reach).max(0)..=(cy + reach).min(self.height as i64 - 1) {
+            // the columns of this row left to list: all, or those either side of skip's
+            let (left, right) = match skip {
+                Some((sx, sy)) if (y - sy).abs() <= reach => {
+                    (x_lo..=x_hi.min(sx - reach - 1), (sx + reach + 1).max(x_lo)..=x_hi)
+                }
+                _ => (x_lo..=x_hi, x_hi + 1..=x_hi),
+            };
+            for x in left.chain(right) {
                 let list = &mut self.near[y as usize * self.width + x as usize];
                 match list.last_mut() {
                     Some(n) if n.robot == robot && n.until >= from - MERGE_EPS => n.until = n.until.max(until),
