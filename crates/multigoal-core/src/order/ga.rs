@@ -224,9 +224,11 @@ fn shortest_length(d: &[f64], n: usize) -> Option<f64> {
     Some(best)
 }
 
-/// Whether `d` (n x n) is symmetric, so that reversing a stretch of a tour keeps its inner legs.
+/// Whether `d` (n x n) is finite and symmetric: reversing a stretch of a tour then keeps its
+/// inner legs, and a change of length is a finite difference (no infinity less infinity).
 fn symmetric(d: &[f64], n: usize) -> bool {
-    (0..n).all(|a| (a + 1..n).all(|b| d[a * n + b].to_bits() == d[b * n + a].to_bits()))
+    d.iter().all(|x| x.is_finite())
+        && (0..n).all(|a| (a + 1..n).all(|b| d[a * n + b].to_bits() == d[b * n + a].to_bits()))
 }
 
 /// The change of the closed-tour length when `genes[i..=j]` is reversed (`i <= j`), on a
@@ -588,6 +590,27 @@ mod tests {
         }
         assert!(shortest_length(&vec![1.0; 100], 10).is_none());
         assert!(shortest_length(&[0.0, -1.0, 1.0, 0.0], 2).is_none());
+    }
+
+    #[test]
+    fn unreachable_goals_keep_the_tour_a_permutation() {
+        // goal 5 is unreachable from the others (a geodesic matrix of separate regions)
+        let n = 12;
+        let d = (0..n * n)
+            .map(|k| {
+                if (k / n == 5) == (k % n == 5) {
+                    (k as f64 / n as f64).floor() - (k % n) as f64
+                } else {
+                    f64::INFINITY
+                }
+            })
+            .map(f64::abs)
+            .collect();
+        let tour = ga_tour(&DistanceMatrix::square(d, n).unwrap(), &GaSettings::default(), 1, &Termination::never());
+        let tour = tour.unwrap();
+        let mut sorted = tour.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..n).collect::<Vec<_>>());
     }
 
     #[test]
