@@ -27,6 +27,9 @@ pub fn distance_field_until(model: &CollisionModel, sources: &[Cell], targets: &
 /// settled lie in buckets `k`, `k + 1` and `k + 2`, and three buckets used in turn hold them.
 const RING: usize = 3;
 
+/// No goal on a cell, in the `goal_of` map of [`DistanceField::run_nearest`].
+pub const NO_GOAL: u32 = u32::MAX;
+
 /// A distance field with its work arrays, reusable across runs: only the cells a run touched
 /// are reset, so a worker that computes many fields does not clear the whole map each time.
 #[derive(Debug, Clone)]
@@ -88,14 +91,66 @@ impl DistanceField {
     /// Computes the field from `sources`, stopping once every target (row-major index) is
     /// settled (no targets: the whole reachable map).
     pub fn run(&mut self, model: &CollisionModel, sources: &[Cell], targets: &[usize]) {
-        self.reset();
-        let grid = model.grid();
         let mut left = 0usize;
         for &t in targets {
             if !std::mem::replace(&mut self.target[t], true) {
                 left += 1;
             }
         }
+        let mut target = std::mem::take(&mut self.target);
+        self.search(model, sources, |i, _| {
+            if target[i] {
+                left -= 1;
+                return left == 0;
+            }
+            false
+        });
+        for &t in targets {
+            target[t] = false;
+        }
+        self.target = target;
+    }
+
+    /// Runs from `source` until `count` goals other than the source's own are settled, or the
+    /// reachable map is: `goal_of` maps every cell (row-major) to the goal on it, or
+    /// [`NO_GOAL`]. Appends the goals settled, nearest first, with their distances, to
+    /// `found`; every goal not among them is at least [`DistanceField::floor`] away.
+    ///
+    /// The cost is that of the region holding the `count` nearest goals, not of the map: the
+    /// candidate lists of large goal sets (see [`crate::order::geodesic`]).
+    pub fn run_nearest(
+        &mut self,
+        model: &CollisionModel,
+        source: Cell,
+        goal_of: &[u32],
+        count: usize,
+        found: &mut Vec<(u32, f64)>,
+    ) {
+        let grid = model.grid();
+        let own = if grid.contains(source.x, source.y) { goal_of[grid.index(source)] } else { NO_GOAL };
+        let mut left = count;
+        if left == 0 {
+            self.reset();
+            self.floor = 0.0;
+            return;
+        }
+        self.search(model, &[source], |i, d| {
+            let g = goal_of[i];
+            if g == NO_GOAL || g == own {
+                return false;
+            }
+            found.push((g, d));
+            left -= 1;
+            left == 0
+        });
+    }
+
+    /// Dijkstra from `sources`; `settle(cell, distance)` sees every cell once, when its
+    /// distance is final, and ends the run by returning `true` ([`DistanceField::floor`] is
+    /// then the bucket reached; otherwise infinite).
+    fn search(&mut self, model: &CollisionModel, sources: &[Cell], mut settle: impl FnMut(usize, f64) -> bool) {
+        self.reset();
+        let grid = model.grid();
         for &s in sources {
             if model.is_free_cell(s) {
                 self.relax(grid.index(s), 0.0);
@@ -117,16 +172,13 @@ impl DistanceField {
                 if std::mem::replace(&mut self.settled[i], true) {
                     continue;
                 }
-                if self.target[i] {
-                    left -= 1;
-                    if left == 0 {
-                        // the buckets below k are settled, so every other cell is at least k away
-                        self.floor = k as f64;
-                        self.buckets[slot] = bucket;
-                        break 'buckets;
-                    }
-                }
                 let d = self.dist[i];
+                if settle(i, d) {
+                    // the buckets below k are settled, so every other cell is at least k away
+                    self.floor = k as f64;
+                    self.buckets[slot] = bucket;
+                    break 'buckets;
+                }
                 let mut mask = model.move_mask_of(i);
                 while mask != 0 {
                     let dir = mask.trailing_zeros() as usize;
@@ -137,9 +189,6 @@ impl DistanceField {
             self.buckets[slot] = bucket;
             self.buckets[slot].clear();
             k += 1;
-        }
-        for &t in targets {
-            self.target[t] = false;
         }
     }
 }

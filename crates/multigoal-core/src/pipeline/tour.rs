@@ -4,10 +4,15 @@ use std::time::Instant;
 
 use crate::cell::total;
 use crate::error::Result;
+use crate::options::{Distance, Order};
+use crate::order::geodesic::{geodesic_candidates, GEODESIC_CANDIDATES, GEODESIC_FULL_LIMIT};
+use crate::order::local_search::improve_tour_sparse;
 use crate::order::{distance_matrix, order_matrix};
 use crate::pipeline::segment::plan_segment;
 use crate::problem::{PointQuery, TourProblem};
+use crate::segment::astar::astar;
 use crate::segment::planners::SegmentPlanners;
+use crate::settings::LocalSearchSettings;
 use crate::solution::{elapsed_ms, stop_of, unvisited_goals, PlanStatus, RobotPlan, Segment, Timings, TourPlan};
 use crate::termination::Termination;
 
@@ -29,11 +34,26 @@ pub fn plan_tour(problem: &TourProblem, stop: &Termination) -> Result<TourPlan> 
     let t_distances = Instant::now();
     // under a time limit, distances and ordering leave time for the segments
     let before_segments = stop.share(ORDER_SHARE);
-    let d = distance_matrix(model, goals, settings.distance, 0, &before_segments);
-    let distances_ms = elapsed_ms(t_distances);
-    let t_order = Instant::now();
-    let order = order_matrix(&d, goals.len(), settings, &before_segments)?;
-    let mut timings = Timings { distances_ms, order_ms: elapsed_ms(t_order), ..Timings::default() };
+    let (order, distances_ms, order_ms) = if settings.order == Order::Best
+        && settings.distance == Distance::Geodesic
+        && goals.len() > GEODESIC_FULL_LIMIT
+    {
+        // large goal sets: geodesic distances to the nearest goals only (order::geodesic)
+        let d = geodesic_candidates(model, goals, GEODESIC_CANDIDATES, &before_segments);
+        let distances_ms = elapsed_ms(t_distances);
+        let t_order = Instant::now();
+        let ls = LocalSearchSettings { seed: settings.seed, ..settings.local_search };
+        let exact = |a: usize, b: usize| astar(model, goals[a], goals[b]).length;
+        let order = improve_tour_sparse(d, &ls, &exact, &before_segments)?;
+        (order, distances_ms, elapsed_ms(t_order))
+    } else {
+        let d = distance_matrix(model, goals, settings.distance, 0, &before_segments);
+        let distances_ms = elapsed_ms(t_distances);
+        let t_order = Instant::now();
+        let order = order_matrix(&d, goals.len(), settings, &before_segments)?;
+        (order, distances_ms, elapsed_ms(t_order))
+    };
+    let mut timings = Timings { distances_ms, order_ms, ..Timings::default() };
     let mut planners = SegmentPlanners::new(model);
     let mut segments = Vec::with_capacity(order.len());
     for (k, &from) in order.iter().enumerate() {

@@ -1,6 +1,6 @@
 //! The starting tour of the local search: greedy-edge construction.
 
-use crate::order::matrix::DistanceMatrix;
+use super::sparse::Metric;
 
 /// No goal: a free side in [`greedy_edge`].
 const NONE: usize = usize::MAX;
@@ -17,16 +17,17 @@ fn find(root: &mut [usize], mut x: usize) -> usize {
 /// Greedy-edge construction: candidate edges shortest first, each taken when both ends still
 /// have a free side and it closes no cycle; the fragments are then chained, each to the nearest
 /// free end of another. Usually some 15-20 % above the optimum, against about 25 % for the
-/// nearest-neighbour tour, which leaves the local search less to do.
-pub(super) fn greedy_edge(w: &DistanceMatrix, neigh: &[usize], k: usize) -> Vec<usize> {
-    let n = w.len();
-    let mut edges: Vec<(usize, usize)> = Vec::with_capacity(n * k);
+/// nearest-neighbour tour, which leaves the local search less to do. The candidates of node i
+/// are `neigh[first[i]..first[i + 1]]`.
+pub(super) fn greedy_edge<M: Metric>(w: &M, neigh: &[usize], first: &[usize]) -> Vec<usize> {
+    let n = w.size();
+    let mut edges: Vec<(usize, usize)> = Vec::with_capacity(neigh.len());
     for i in 0..n {
-        for &j in &neigh[i * k..(i + 1) * k] {
+        for &j in &neigh[first[i]..first[i + 1]] {
             edges.push((i.min(j), i.max(j)));
         }
     }
-    edges.sort_unstable_by(|a, b| w.get(a.0, a.1).total_cmp(&w.get(b.0, b.1)).then(a.cmp(b)));
+    edges.sort_unstable_by(|a, b| w.dist(a.0, a.1).total_cmp(&w.dist(b.0, b.1)).then(a.cmp(b)));
     edges.dedup();
     let mut adj = vec![[NONE; 2]; n];
     let mut root: Vec<usize> = (0..n).collect();
@@ -58,8 +59,9 @@ pub(super) fn greedy_edge(w: &DistanceMatrix, neigh: &[usize], k: usize) -> Vec<
                 None => break,
             }
         }
-        let row = w.row(cur);
-        let free = (0..n).filter(|&g| !visited[g] && adj[g][1] == NONE).min_by(|&a, &b| row[a].total_cmp(&row[b]));
+        let free = (0..n)
+            .filter(|&g| !visited[g] && adj[g][1] == NONE)
+            .min_by(|&a, &b| w.dist(cur, a).total_cmp(&w.dist(cur, b)));
         match free {
             Some(g) => end = g,
             None => break,

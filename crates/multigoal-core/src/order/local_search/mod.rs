@@ -34,9 +34,12 @@ use crate::termination::{Termination, POLL_EVERY};
 
 mod array_tour;
 mod construct;
+mod sparse;
 
 use array_tour::Tour;
 use construct::greedy_edge;
+use sparse::Metric;
+pub use sparse::{SparseDistances, UNKNOWN_WEIGHT};
 
 /// Kicks between two polls of the [`Termination`]: a kick and its repair take microseconds.
 const KICKS_PER_POLL: usize = 16;
@@ -84,27 +87,89 @@ pub fn improve_tour(d: &DistanceMatrix, settings: &LocalSearchSettings, stop: &T
     let w = DistanceMatrix::derived((0..n * n).map(|k| 0.5 * (raw[k] + raw[(k % n) * n + k / n])).collect(), n);
     let k = settings.neighbours.min(n - 1);
     let neigh = w.neighbour_lists(k);
-    let greedy = greedy_edge(&w, &neigh, k);
+    let first: Vec<usize> = (0..=n).map(|i| i * k).collect();
+    let greedy = greedy_edge(&w, &neigh, &first);
     let nearest = nearest_neighbour(n, |a, b| w.get(a, b));
     let initial = if tour_length(&greedy, |a, b| w.get(a, b)) <= tour_length(&nearest, |a, b| w.get(a, b)) {
         greedy
     } else {
         nearest
     };
-    let mut search = Search::new(w, neigh, k, initial);
+    let mut search = Search::with_lists(w, neigh, first, initial);
     search.run(settings, &stop);
     Ok(orient(search.best, d))
+}
+
+/// Rounds of [`improve_tour_sparse`] that make the estimated edges of its tour exact.
+const REPAIR_ROUNDS: usize = 3;
+
+/// [`improve_tour`] for large goal sets, on [`SparseDistances`]: moves are tried towards the
+/// `settings.neighbours` nearest goals of each list, the construction is the greedy-edge tour
+/// alone (the nearest-neighbour tour costs n^2 distance reads), and the other pairs a move
+/// reads are estimated ([`SparseDistances::estimate`]).
+///
+/// When the kicks are done, every edge of the best tour whose distance is only estimated is
+/// computed by `exact` (in parallel), learnt, and the local search runs again from its ends;
+/// this repeats until the tour holds only exact edges (or after a few rounds, or when `stop`
+/// says to stop). An edge that turns out longer than estimated is one the search then tries
+/// to replace.
+///
+/// # Errors
+/// [`PlanError::InvalidParameter`] for invalid settings.
+///
+/// [`PlanError::InvalidParameter`]: crate::error::PlanError::InvalidParameter
+pub fn improve_tour_sparse(
+    mut d: SparseDistances,
+    settings: &LocalSearchSettings,
+    exact: &(dyn Fn(usize, usize) -> f64 + Sync),
+    stop: &Termination,
+) -> Result<Vec<usize>> {
+    use rayon::prelude::*;
+
+    settings.validate()?;
+    let n = d.len();
+    if n <= 3 {
+        let small = (0..n * n).map(|k| d.known(k / n, k % n).unwrap_or_else(|| exact(k / n, k % n))).collect();
+        return held_karp(&DistanceMatrix::derived(small, n), 3, stop);
+    }
+    let kicks = stop.at_most_ms(settings.time_limit_ms);
+    let mut neigh = Vec::new();
+    let mut first = Vec::with_capacity(n + 1);
+    first.push(0);
+    for i in 0..n {
+        let listed = d.listed(i);
+        neigh.extend(listed.iter().take(settings.neighbours).map(|&g| g as usize));
+        first.push(neigh.len());
+    }
+    let initial = greedy_edge(&d, &neigh, &first);
+    let mut search = Search::with_lists(d, neigh, first, initial);
+    search.run(settings, &kicks);
+    for _ in 0..REPAIR_ROUNDS {
+        let best = &search.best;
+        let unknown: Vec<(usize, usize)> =
+            (0..n).map(|i| (best[i], best[(i + 1) % n])).filter(|&(a, b)| search.w.known(a, b).is_none()).collect();
+        if unknown.is_empty() || stop.stopped() {
+            break;
+        }
+        let lengths: Vec<f64> = unknown.par_iter().map(|&(a, b)| exact(a, b)).collect();
+        for (&(a, b), &l) in unknown.iter().zip(&lengths) {
+            search.w.learn(a, b, l);
+        }
+        search.repair(&unknown, stop);
+    }
+    d = search.w;
+    Ok(orient(search.best, &d))
 }
 
 /// The tour rotated to start at goal 0, in its shorter direction under `d`; between two
 /// directions of equal length (any symmetric matrix) the one whose second goal has the lower
 /// index, so that the answer does not hang on rounding.
-fn orient(mut order: Vec<usize>, d: &DistanceMatrix) -> Vec<usize> {
+fn orient<M: Metric>(mut order: Vec<usize>, d: &M) -> Vec<usize> {
     let zero = order.iter().position(|&g| g == 0).unwrap_or(0);
     order.rotate_left(zero);
     let mut backward = order.clone();
     backward[1..].reverse();
-    let (f, b) = (tour_length(&order, |a, b| d.get(a, b)), tour_length(&backward, |a, b| d.get(a, b)));
+    let (f, b) = (tour_length(&order, |a, b| d.dist(a, b)), tour_length(&backward, |a, b| d.dist(a, b)));
     let tol = RELATIVE_EPS * f.max(b);
     if b < f - tol || (b <= f + tol && backward[1] < order[1]) {
         backward
@@ -123,12 +188,13 @@ enum Move {
     OrOpt { s1: usize, s2: usize, forward: bool, c: usize, y: usize, e: usize },
 }
 
-/// State of one run: matrix, candidate lists, the current and the best tour.
-struct Search {
-    w: DistanceMatrix,
+/// State of one run: distances, candidate lists, the current and the best tour.
+struct Search<M: Metric> {
+    w: M,
     n: usize,
+    /// The candidates of goal g are `neigh[first[g]..first[g + 1]]`, nearest first.
     neigh: Vec<usize>,
-    k: usize,
+    first: Vec<usize>,
     tour: Tour,
     queue: VecDeque<usize>,
     queued: Vec<bool>,
@@ -143,16 +209,23 @@ struct Search {
     halted: bool,
 }
 
-impl Search {
-    fn new(w: DistanceMatrix, neigh: Vec<usize>, k: usize, initial: Vec<usize>) -> Self {
-        let n = w.len();
-        let eps = (RELATIVE_EPS * tour_length(&initial, |a, b| w.get(a, b)) / n as f64).max(f64::MIN_POSITIVE);
+impl<M: Metric> Search<M> {
+    /// A search whose goals all have `k` candidates, listed in turn in `neigh`.
+    #[cfg(test)]
+    fn new(w: M, neigh: Vec<usize>, k: usize, initial: Vec<usize>) -> Self {
+        let first = (0..=w.size()).map(|i| i * k).collect();
+        Self::with_lists(w, neigh, first, initial)
+    }
+
+    fn with_lists(w: M, neigh: Vec<usize>, first: Vec<usize>, initial: Vec<usize>) -> Self {
+        let n = w.size();
+        let eps = (RELATIVE_EPS * tour_length(&initial, |a, b| w.dist(a, b)) / n as f64).max(f64::MIN_POSITIVE);
         let best = initial.clone();
         Self {
             w,
             n,
             neigh,
-            k,
+            first,
             tour: Tour::new(initial),
             queue: VecDeque::new(),
             queued: vec![false; n],
@@ -164,12 +237,25 @@ impl Search {
         }
     }
 
+    #[inline]
     fn dist(&self, a: usize, b: usize) -> f64 {
-        self.w.get(a, b)
+        self.w.dist(a, b)
     }
 
     fn candidates(&self, g: usize) -> &[usize] {
-        &self.neigh[g * self.k..(g + 1) * self.k]
+        &self.neigh[self.first[g]..self.first[g + 1]]
+    }
+
+    /// Local search from the best tour, starting at the ends of `edges` (whose distances
+    /// changed); the result is the new best tour.
+    fn repair(&mut self, edges: &[(usize, usize)], stop: &Termination) {
+        self.tour = Tour::new(self.best.clone());
+        for &(a, b) in edges {
+            self.push(a);
+            self.push(b);
+        }
+        self.local_search(stop);
+        self.best.copy_from_slice(&self.tour.order);
     }
 
     fn push(&mut self, g: usize) {
@@ -186,7 +272,7 @@ impl Search {
             self.push(self.tour.order[i]);
         }
         self.local_search(stop);
-        let mut current = tour_length(&self.tour.order, |a, b| self.w.get(a, b));
+        let mut current = tour_length(&self.tour.order, |a, b| self.w.dist(a, b));
         let mut best = current;
         self.best.copy_from_slice(&self.tour.order);
         let mut saved = Tour { order: self.tour.order.clone(), pos: self.tour.pos.clone() };
