@@ -7,18 +7,31 @@
 //! collision test (the exact segment test of the collision model, and the arc drawn as a
 //! polyline that stays outside the circle) runs only when the entry is popped. Costs are exact
 //! and the straight-line heuristic is consistent, so the first goal entry popped is optimal.
-//! An upper bound from any valid path (Theta*) prunes every corner outside the ellipse it
-//! defines. At c = 0 the circles shrink to the corners and the graph is the classic visibility
-//! graph; pinch points (two blocked cells touching diagonally) are not passages.
+//!
+//! What keeps a query fast (on a 256 x 256 city map, a few milliseconds on average):
+//! - An upper bound from a valid path (the A* path pulled taut, nearly Theta*'s length for a
+//!   fraction of its cost) prunes every corner outside the ellipse it defines, and every
+//!   tangent whose cheapest completion (through the corner's circle) exceeds it, before any
+//!   trigonometry.
+//! - An arrival at a corner is not expanded when one expanded before at the same corner and
+//!   orientation dominates it: it arrives earlier on the arc and wrapping on costs no more
+//!   (see `Search::dominated`); the state of the search stays (corner, orientation, direction)
+//!   without one expansion per parent.
+//! - A tangent's collision verdict is kept for the other arrivals that leave along it, and
+//!   the exact segment test is preceded by a coarse-to-fine look for a blocked cell on the
+//!   segment, which rejects most tangents that cross a wall after a few reads.
+//!
+//! At c = 0 the circles shrink to the corners and the graph is the classic visibility graph;
+//! pinch points (two blocked cells touching diagonally) are not passages.
 
-use std::collections::{BinaryHeap, HashSet};
+use std::collections::{BinaryHeap, HashMap};
 use std::time::Instant;
 
+use super::astar::AStar;
 use super::tangent::{
     arc_polyline, circle_to_circle, circle_to_point, convex_corners, in_window, point_to_circle, touch_point, turn,
     Corner,
 };
-use super::theta::theta_star_until;
 use super::SearchStatus;
 use crate::cell::{polyline_length, Cell, Point};
 use crate::map::collision::CollisionModel;
@@ -92,6 +105,55 @@ struct Search<'a> {
     entries: Vec<Entry>,
     /// Entry ids by estimate (ties: the earlier entry).
     open: BinaryHeap<MinCost<usize>>,
+    /// Straight-line distance from every corner to the goal.
+    to_goal: Vec<f64>,
+    /// The arrivals (cost, direction) expanded at every corner and orientation (index
+    /// [`slot`]): an arrival that one of them dominates is not expanded.
+    arrivals: Vec<Vec<(f64, f64)>>,
+    /// Whether the tangent between two slots is free, once tested.
+    tangents: HashMap<(usize, usize), bool>,
+}
+
+/// The index of a node with an orientation: `2 k` and `2 k + 1` for corner k, and the start and
+/// goal (whose orientation is 0) at the end of the range.
+fn slot(node: usize, o: f64) -> usize {
+    if node >= GOAL {
+        node
+    } else {
+        2 * node + usize::from(o < 0.0)
+    }
+}
+
+/// Finest spacing (cells) of the points [`crosses_blocked_cell`] looks at.
+const SAMPLE_SPACING: f64 = 0.5;
+
+/// Whether a point sampled on the segment lies inside a blocked cell: then the segment is not
+/// free at any clearance. The points are looked at coarse to fine (the midpoint, then the
+/// quarter points, and so on down to [`SAMPLE_SPACING`]), so that a wall across the segment is
+/// found after a few looks. It may miss a blocked cell the segment only clips, so `false`
+/// proves nothing.
+fn crosses_blocked_cell(grid: &crate::map::grid::OccupancyGrid, a: Point, b: Point) -> bool {
+    let length = a.distance(b);
+    if !length.is_finite() || length < 2.0 * SAMPLE_SPACING {
+        return false;
+    }
+    let inside = |v: f64| (v - v.round()).abs() < 0.5 - 1e-9;
+    let blocked_at = |t: f64| {
+        let (x, y) = (a.x + t * (b.x - a.x), a.y + t * (b.y - a.y));
+        inside(x) && inside(y) && grid.is_blocked(x.round() as i64, y.round() as i64)
+    };
+    // level k looks at the odd multiples of 2^-k
+    let mut parts = 2usize;
+    loop {
+        let step = 1.0 / parts as f64;
+        if (1..parts).step_by(2).any(|i| blocked_at(i as f64 * step)) {
+            return true;
+        }
+        if length * step <= SAMPLE_SPACING || parts > 1 << 20 {
+            return false;
+        }
+        parts *= 2;
+    }
 }
 
 impl Search<'_> {
@@ -136,6 +198,8 @@ impl Search<'_> {
     fn expand(&mut self, id: usize) {
         let from = self.entries[id];
         let here = self.at(from.node);
+        // any entry through corner k is at least g + |here - k| - 2c + |k - goal| - c long
+        let budget = self.bound + BOUND_EPS - from.g + 3.0 * self.c;
         let goal_tangent = if from.node == START {
             Some(((self.goal.y - here.y).atan2(self.goal.x - here.x), here.distance(self.goal)))
         } else {
@@ -152,6 +216,11 @@ impl Search<'_> {
                 continue;
             }
             let target = self.corners[k];
+            let reach = budget - self.to_goal[k];
+            let (dx, dy) = (target.at.x - here.x, target.at.y - here.y);
+            if reach < 0.0 || dx * dx + dy * dy > reach * reach {
+                continue;
+            }
             for o in [1.0, -1.0] {
                 let tangent = if from.node == START {
                     point_to_circle(here, target.at, o, self.c)
@@ -169,6 +238,24 @@ impl Search<'_> {
         }
     }
 
+    /// Whether an arrival expanded before at the same corner and orientation is at least as
+    /// good as `e`: it arrives earlier on the arc (so it can leave in every direction `e` can),
+    /// and wrapping on to `e`'s direction, on an arc that is free, costs no more than `e`.
+    /// Every path through `e` then has one through it that is not longer.
+    fn dominated(&self, e: &Entry) -> bool {
+        let at = self.corners[e.node].at;
+        for &(g, psi) in &self.arrivals[slot(e.node, e.o)] {
+            let Some(t) = turn(e.o, psi, e.psi) else { continue };
+            if g + self.c * t <= e.g + BOUND_EPS {
+                let arc = arc_polyline(at, self.c, e.o, psi, t, self.settings.arc_step);
+                if arc.windows(2).all(|w| self.free(w[0], w[1])) {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+
     /// The polyline from the parent's arrival point around its arc to `e`'s arrival point.
     fn leg(&self, e: &Entry) -> Vec<Point> {
         let p = &self.entries[e.parent];
@@ -181,9 +268,29 @@ impl Search<'_> {
         pts
     }
 
-    /// The deferred collision test of an entry's leg.
-    fn leg_is_free(&self, e: &Entry) -> bool {
-        self.leg(e).windows(2).all(|w| self.model.is_free_segment(w[0], w[1]))
+    /// The deferred collision test of an entry's leg: the arc around the parent, then the
+    /// tangent, whose verdict is kept (the same tangent leaves every arrival at the parent).
+    fn leg_is_free(&mut self, e: &Entry) -> bool {
+        let leg = self.leg(e);
+        let Some((tangent, arc)) = leg.split_last() else { return true };
+        if !arc.windows(2).all(|w| self.free(w[0], w[1])) {
+            return false;
+        }
+        let Some(from) = arc.last() else { return true };
+        let p = &self.entries[e.parent];
+        let key = (slot(p.node, p.o), slot(e.node, e.o));
+        if let Some(&free) = self.tangents.get(&key) {
+            return free;
+        }
+        let free = self.free(*from, *tangent);
+        self.tangents.insert(key, free);
+        free
+    }
+
+    /// [`CollisionModel::is_free_segment`] after a quick look for a blocked cell the segment
+    /// runs through (most tangents that are not free cross a wall).
+    fn free(&self, a: Point, b: Point) -> bool {
+        !crosses_blocked_cell(self.model.grid(), a, b) && self.model.is_free_segment(a, b)
     }
 
     fn path_of(&self, id: usize) -> Vec<Point> {
@@ -207,7 +314,6 @@ impl Search<'_> {
         let none = |status, expanded| ExactPath { status, points: vec![], length: f64::INFINITY, expanded };
         self.entries.push(Entry { node: START, o: 0.0, psi: 0.0, turn_at_parent: 0.0, g: 0.0, parent: 0 });
         self.open.push(MinCost::new(self.start.distance(self.goal), 0));
-        let mut closed: HashSet<(usize, i8, usize, i8)> = HashSet::new();
         let mut expanded = 0usize;
         while let Some(MinCost { item: id, .. }) = self.open.pop() {
             if expanded % POLL_EVERY == 0 {
@@ -220,21 +326,41 @@ impl Search<'_> {
                 return none(ExactStatus::Timeout, expanded);
             }
             let e = self.entries[id];
+            let corner = e.node < GOAL;
+            if corner && self.dominated(&e) {
+                continue;
+            }
             if id != 0 && !self.leg_is_free(&e) {
                 continue;
             }
             if e.node == GOAL {
                 return ExactPath { status: ExactStatus::Found, points: self.path_of(id), length: e.g, expanded };
             }
-            let p = if id == 0 { START } else { self.entries[e.parent].node };
-            let po = if id == 0 { 0 } else { self.entries[e.parent].o as i8 };
-            if !closed.insert((e.node, e.o as i8, p, po)) {
-                continue;
+            if corner {
+                self.arrivals[slot(e.node, e.o)].push((e.g, e.psi));
             }
             self.expand(id);
         }
         none(ExactStatus::NoPath, expanded)
     }
+}
+
+/// The length of the grid path `cells` pulled taut: from each point, straight to the last
+/// point of the path in sight. A path of free segments, so an upper bound of the exact length
+/// (nearly Theta*'s, for a fraction of its line-of-sight tests).
+fn shortcut_length(model: &CollisionModel, cells: &[Cell]) -> f64 {
+    let points: Vec<Point> = cells.iter().map(|c| c.centre()).collect();
+    let (mut length, mut anchor) = (0.0, 0);
+    while anchor + 1 < points.len() {
+        // the next grid move is free; look further while the point after is in sight
+        let mut j = anchor + 1;
+        while j + 1 < points.len() && model.is_free_segment(points[anchor], points[j + 1]) {
+            j += 1;
+        }
+        length += points[anchor].distance(points[j]);
+        anchor = j;
+    }
+    length
 }
 
 /// The exact shortest path between the centres of two free cells. Its corners come from
@@ -258,9 +384,9 @@ pub fn exact_path_with(
         return ExactPath { status: ExactStatus::Found, points: vec![s], length: 0.0, expanded: 0 };
     }
     let c = model.clearance();
-    let reference = theta_star_until(model, start, goal, stop);
+    let reference = AStar::new(model.grid().cell_count()).find_path(model, start, goal, stop);
     let bound = match reference.status {
-        SearchStatus::Found => reference.length,
+        SearchStatus::Found => shortcut_length(model, &reference.cells),
         SearchStatus::NoPath => f64::INFINITY,
         SearchStatus::Stopped(why) => return none(ExactStatus::Stopped(why)),
     };
@@ -271,8 +397,13 @@ pub fn exact_path_with(
         .copied()
         .filter(|k| s.distance(k.at) + k.at.distance(t) <= bound + 2.0 * c + BOUND_EPS)
         .collect();
+    let to_goal = kept.iter().map(|k| k.at.distance(t)).collect();
+    let arrivals = vec![Vec::new(); 2 * kept.len()];
     let mut search = Search {
         model,
+        to_goal,
+        arrivals,
+        tangents: HashMap::new(),
         corners: kept,
         c,
         start: s,

@@ -80,7 +80,7 @@ pub fn touch_point(at: Point, c: f64, o: f64, psi: f64) -> Point {
 /// both of radius `c`; `None` if the circles are too close for it.
 pub fn circle_to_circle(u: Point, o_u: f64, w: Point, o_w: f64, c: f64) -> Option<(f64, f64)> {
     let (dx, dy) = (w.x - u.x, w.y - u.y);
-    let d = dx.hypot(dy);
+    let d = (dx * dx + dy * dy).sqrt();
     if d <= 0.0 {
         return None;
     }
@@ -97,7 +97,7 @@ pub fn circle_to_circle(u: Point, o_u: f64, w: Point, o_w: f64, c: f64) -> Optio
 /// Direction and length of the tangent from point `p` to circle (w, o_w) of radius `c`.
 pub fn point_to_circle(p: Point, w: Point, o_w: f64, c: f64) -> Option<(f64, f64)> {
     let (dx, dy) = (w.x - p.x, w.y - p.y);
-    let d = dx.hypot(dy);
+    let d = (dx * dx + dy * dy).sqrt();
     if d < c || d == 0.0 {
         return None;
     }
@@ -107,7 +107,7 @@ pub fn point_to_circle(p: Point, w: Point, o_w: f64, c: f64) -> Option<(f64, f64
 /// Direction and length of the tangent from circle (u, o_u) of radius `c` to point `p`.
 pub fn circle_to_point(u: Point, o_u: f64, p: Point, c: f64) -> Option<(f64, f64)> {
     let (dx, dy) = (p.x - u.x, p.y - u.y);
-    let d = dx.hypot(dy);
+    let d = (dx * dx + dy * dy).sqrt();
     if d < c || d == 0.0 {
         return None;
     }
