@@ -58,6 +58,10 @@ TRACEBACK_ENV = "MULTIGOAL_TRACEBACK"
 # map size) with its own messages. It also owns the minimum counts (at least one robot, at least
 # two goals), which is why integer options start at 0 here (see _option_type).
 MAX_COUNT = 10**6  # random goals
+#: ``plan`` with the GA ordering (the default) and more goals than this prints a note on stderr
+#: suggesting ``--order best``: the GA's budget grows with the goals (about a minute at 2000),
+#: while local search orders thousands of goals in about a second, and shorter.
+GA_NOTE_GOALS = 300
 MAX_MAP_CELLS = 10**12
 MAX_COORDINATE = 10**12
 MAX_RESOLUTION = 10**6  # metres per cell
@@ -461,6 +465,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
                 raise _Failure(f"{'--agents' if args.agents is not None else '--stay'} applies to --tasks or --scen")
             goals, source = _goals(args, grid)
             starts = None if args.starts is None else _read_points(args.starts, "starts file", _in_metres(args))
+            _note_ga(options, len(goals))
         radius = None if args.robot_radius_m is None else f"--robot-radius-m {_bound(args.robot_radius_m)}"
         with _planning(goals=source, random_goals=source, starts=args.starts or source,
                        robots=f"--robots {args.robots}", open_tours="--open", tasks=source, clearance=radius,
@@ -474,6 +479,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
         picture = _default_picture(grid, result, out) if args.plot else None
     print(f"{_summary(result)}\nwrote {written}" + (f"\nwrote {picture}" if picture else ""))
     return EXIT_OK if result.status == "ok" else EXIT_PARTIAL
+
+
+def _note_ga(options: dict[str, Any], goals: int) -> None:
+    """The note of :data:`GA_NOTE_GOALS`: one line on stderr, not an error."""
+    # no order given: the GA for a tour and visit-all (split fleets allocate, assigned keep theirs)
+    if options.get("order") in (None, "ga") and options.get("mode", "visit-all") == "visit-all" \
+            and goals > GA_NOTE_GOALS:
+        print(f"multigoal: note: the GA orders {goals} goals slowly (more than {GA_NOTE_GOALS}); --order best "
+              f"is much faster and usually shorter", file=sys.stderr)
 
 
 def _plan_options(args: argparse.Namespace) -> dict[str, Any]:
@@ -986,7 +1000,9 @@ def _add_out(p: argparse.ArgumentParser, default: str) -> None:
 
 
 def _add_plan(sub: Any) -> None:
-    p = sub.add_parser("plan", help="plan a closed tour through goals; writes DIR/plan.json")
+    p = sub.add_parser("plan", help="plan a closed tour through goals; writes DIR/plan.json",
+                       epilog=f"with the GA ordering (the default) and more than {GA_NOTE_GOALS} goals, a note on "
+                              f"stderr suggests --order best, which orders thousands of goals in about a second")
     _add_map(p)
     _add_goal_source(p, tasks=True)
     p.add_argument("--starts", type=_path_arg, help="fleets: file of start cells (same formats as --goals)")
