@@ -91,8 +91,5 @@ def test_ctrl_c_stops_a_plan_at_once_and_leaves_no_file(tmp_path: Path) -> None:
             proc.kill()
             proc.communicate()
     assert proc.returncode == 130, err
-    # before it, only the note that suggests --order best for this many goals with the GA
-    *notes, last = err.splitlines()
-    assert last == "multigoal: interrupted" and elapsed < 5, err
-    assert all(n.startswith("multigoal: note: ") for n in notes) and len(notes) <= 1, err
+    assert err == "multigoal: interrupted\n" and elapsed < 5
     assert not out.exists() or list(out.iterdir()) == []

@@ -59,7 +59,7 @@ TRACEBACK_ENV = "MULTIGOAL_TRACEBACK"
 # two goals), which is why integer options start at 0 here (see _option_type).
 MAX_COUNT = 10**6  # random goals
 #: ``plan`` with the GA ordering (the default) and more goals than this prints a note on stderr
-#: suggesting ``--order best``: the GA's budget grows with the goals (about a minute at 2000),
+#: (after the plan) suggesting ``--order best``: the GA's budget grows with the goals (about a minute at 2000),
 #: while local search orders thousands of goals in about a second, and shorter.
 GA_NOTE_GOALS = 300
 MAX_MAP_CELLS = 10**12
@@ -465,12 +465,12 @@ def cmd_plan(args: argparse.Namespace) -> int:
                 raise _Failure(f"{'--agents' if args.agents is not None else '--stay'} applies to --tasks or --scen")
             goals, source = _goals(args, grid)
             starts = None if args.starts is None else _read_points(args.starts, "starts file", _in_metres(args))
-            _note_ga(options, len(goals))
         radius = None if args.robot_radius_m is None else f"--robot-radius-m {_bound(args.robot_radius_m)}"
         with _planning(goals=source, random_goals=source, starts=args.starts or source,
                        robots=f"--robots {args.robots}", open_tours="--open", tasks=source, clearance=radius,
                        robot_radius_m=radius):
             result = make_plan(grid, goals, starts=starts, **options)
+        _note_ga(options, result)
         if len(result.robots) > 1:  # a fleet plan file carries the order its robots pass shared places
             from .execution import store_dependencies
 
@@ -481,13 +481,15 @@ def cmd_plan(args: argparse.Namespace) -> int:
     return EXIT_OK if result.status == "ok" else EXIT_PARTIAL
 
 
-def _note_ga(options: dict[str, Any], goals: int) -> None:
-    """The note of :data:`GA_NOTE_GOALS`: one line on stderr, not an error."""
+def _note_ga(options: dict[str, Any], plan: Any) -> None:
+    """The note of :data:`GA_NOTE_GOALS`, once the plan is made (so it never comes with an
+    error): one line on stderr."""
+    goals = len(plan.goals)
     # no order given: the GA for a tour and visit-all (split fleets allocate, assigned keep theirs)
     if options.get("order") in (None, "ga") and options.get("mode", "visit-all") == "visit-all" \
             and goals > GA_NOTE_GOALS:
-        print(f"multigoal: note: the GA orders {goals} goals slowly (more than {GA_NOTE_GOALS}); --order best "
-              f"is much faster and usually shorter", file=sys.stderr)
+        print(f"multigoal: note: the GA took {plan.timings_ms.get('order', 0.0) / 1e3:.1f} s to order {goals} goals "
+              f"(more than {GA_NOTE_GOALS}); --order best is much faster and usually shorter", file=sys.stderr)
 
 
 def _plan_options(args: argparse.Namespace) -> dict[str, Any]:
@@ -1002,7 +1004,8 @@ def _add_out(p: argparse.ArgumentParser, default: str) -> None:
 def _add_plan(sub: Any) -> None:
     p = sub.add_parser("plan", help="plan a closed tour through goals; writes DIR/plan.json",
                        epilog=f"with the GA ordering (the default) and more than {GA_NOTE_GOALS} goals, a note on "
-                              f"stderr suggests --order best, which orders thousands of goals in about a second")
+                              f"stderr after the plan suggests --order best, which orders thousands of goals in "
+                              f"about a second")
     _add_map(p)
     _add_goal_source(p, tasks=True)
     p.add_argument("--starts", type=_path_arg, help="fleets: file of start cells (same formats as --goals)")
