@@ -6,7 +6,7 @@ VENV ?= .venv
 PY := $(VENV)/bin/python
 OUT ?= out/demo
 
-.PHONY: demo test install rust-test lint pytest browser bench fuzz stress clean
+.PHONY: demo test install rust-test lint pytest docs browser bench fuzz stress clean
 
 $(PY):
 	$(PYTHON) -m venv $(VENV)
@@ -15,7 +15,8 @@ $(PY):
 # maturin develop is incremental: it rebuilds the extension only when the Rust sources change,
 # and installs the package's dependencies and the named extras.
 install: $(PY)
-	VIRTUAL_ENV=$(abspath $(VENV)) $(VENV)/bin/maturin develop --release -q --extras test
+	VIRTUAL_ENV=$(abspath $(VENV)) MULTIGOAL_PYTHON=$(abspath $(PY)) $(VENV)/bin/maturin develop --release -q \
+		--extras test --pip-path tools/quiet-pip
 
 demo: install
 	$(VENV)/bin/multigoal demo --out $(OUT) --animate
@@ -50,7 +51,12 @@ browser:
 		&& [ -x "$(CHROMIUM)" ] || { echo "browser: no $(CHROMIUM) after installing chromium"; exit 1; }; \
 	else echo "browser: $(CHROMIUM) is missing; install it with: sudo apt-get install chromium"; exit 1; fi
 
-test: rust-test lint pytest
+test: rust-test lint pytest docs
+
+# The documentation site into out/site (docs/, mkdocs.yml); strict: a broken link, a missing
+# reference or any warning fails. Its pictures are drawn by the build (docs/hooks/generate.py).
+docs: install
+	$(PY) -m mkdocs build --strict -q
 
 # Every suite of `multigoal bench` into benchmarks/results/, and benchmarks/RESULTS.md from them.
 bench: install
