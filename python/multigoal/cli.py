@@ -58,6 +58,10 @@ TRACEBACK_ENV = "MULTIGOAL_TRACEBACK"
 # map size) with its own messages. It also owns the minimum counts (at least one robot, at least
 # two goals), which is why integer options start at 0 here (see _option_type).
 MAX_COUNT = 10**6  # random goals
+#: ``plan`` with the GA ordering (the default) and more goals than this prints a note on stderr
+#: (after the plan) suggesting ``--order best``: the GA's budget grows with the goals (about a minute at 2000),
+#: while local search orders thousands of goals in about a second, and shorter.
+GA_NOTE_GOALS = 300
 MAX_MAP_CELLS = 10**12
 MAX_COORDINATE = 10**12
 MAX_RESOLUTION = 10**6  # metres per cell
@@ -478,6 +482,7 @@ def cmd_plan(args: argparse.Namespace) -> int:
                        robots=f"--robots {args.robots}", open_tours="--open", tasks=source, clearance=radius,
                        robot_radius_m=radius):
             result = make_plan(grid, goals, starts=starts, **options)
+        _note_ga(options, result)
         if len(result.robots) > 1:  # a fleet plan file carries the order its robots pass shared places
             from .execution import store_dependencies
 
@@ -486,6 +491,17 @@ def cmd_plan(args: argparse.Namespace) -> int:
         picture = _default_picture(grid, result, out) if args.plot else None
     print(f"{_summary(result)}\nwrote {written}" + (f"\nwrote {picture}" if picture else ""))
     return EXIT_OK if result.status == "ok" else EXIT_PARTIAL
+
+
+def _note_ga(options: dict[str, Any], plan: Any) -> None:
+    """The note of :data:`GA_NOTE_GOALS`, once the plan is made (so it never comes with an
+    error): one line on stderr."""
+    goals = len(plan.goals)
+    # no order given: the GA for a tour and visit-all (split fleets allocate, assigned keep theirs)
+    if options.get("order") in (None, "ga") and options.get("mode", "visit-all") == "visit-all" \
+            and goals > GA_NOTE_GOALS:
+        print(f"multigoal: note: the GA took {plan.timings_ms.get('order', 0.0) / 1e3:.1f} s to order {goals} goals "
+              f"(more than {GA_NOTE_GOALS}); --order best is much faster and usually shorter", file=sys.stderr)
 
 
 def _plan_options(args: argparse.Namespace) -> dict[str, Any]:
@@ -998,7 +1014,10 @@ def _add_out(p: argparse.ArgumentParser, default: str) -> None:
 
 
 def _add_plan(sub: Any) -> None:
-    p = sub.add_parser("plan", help="plan a closed tour through goals; writes DIR/plan.json")
+    p = sub.add_parser("plan", help="plan a closed tour through goals; writes DIR/plan.json",
+                       epilog=f"with the GA ordering (the default) and more than {GA_NOTE_GOALS} goals, a note on "
+                              f"stderr after the plan suggests --order best, which orders thousands of goals in "
+                              f"about a second")
     _add_map(p)
     _add_goal_source(p, tasks=True)
     p.add_argument("--starts", type=_path_arg, help="fleets: file of start cells (same formats as --goals)")
