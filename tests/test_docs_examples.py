@@ -15,9 +15,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import re
+import signal
 import subprocess
 import sys
 import textwrap
@@ -151,10 +153,20 @@ def _run(block: Block, folder: Path) -> None:
         command = [sys.executable, "-c", block.text]
     else:
         command = ["bash", "-c", ("set -e\n" if expect == 0 else "") + _script(block)]
-    done = subprocess.run(command, cwd=folder, env=_env(), capture_output=True, text=True, timeout=TIMEOUT,
-                          check=False)
-    output = textwrap.indent(done.stdout[-3000:] + done.stderr[-3000:], "  ")
-    assert done.returncode == expect, f"{block.name} exited {done.returncode}, expected {expect}:\n{output}"
+    # its own process group: a block that hangs is stopped with everything it started
+    proc = subprocess.Popen(command, cwd=folder, env=_env(), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, start_new_session=True)
+    try:
+        stdout, stderr = proc.communicate(timeout=TIMEOUT)
+    except subprocess.TimeoutExpired:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.communicate()
+        pytest.fail(f"{block.name} still ran after {TIMEOUT} s (stopped, with the processes it started)")
+    finally:
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(proc.pid, signal.SIGKILL)  # whatever it left running in the background
+    output = textwrap.indent(stdout[-3000:] + stderr[-3000:], "  ")
+    assert proc.returncode == expect, f"{block.name} exited {proc.returncode}, expected {expect}:\n{output}"
 
 
 @pytest.mark.parametrize("unit", units(), ids=lambda u: u[0].name)
