@@ -6,6 +6,7 @@ use multigoal_core::cell::Point;
 use multigoal_core::map::collision::CollisionModel;
 use multigoal_core::map::components::{components, NOT_FREE};
 use multigoal_core::map::grid::{OccupancyGrid, DEFAULT_MAX_CELLS};
+use multigoal_core::pipeline::tour::PlannerPool;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2};
 use pyo3::prelude::*;
 
@@ -49,6 +50,8 @@ impl PyGrid {
 #[pyclass(name = "CollisionModel", module = "multigoal._core", frozen)]
 pub struct PyCollisionModel {
     pub inner: Arc<CollisionModel>,
+    /// Search state kept between point queries over this model (`find_path`).
+    pub planners: Arc<PlannerPool>,
 }
 
 #[pymethods]
@@ -56,8 +59,8 @@ impl PyCollisionModel {
     #[new]
     fn new(py: Python<'_>, grid: &PyGrid, clearance: f64) -> PyResult<Self> {
         let g = grid.inner.clone();
-        let model = run(py, move || CollisionModel::new(g, clearance))?;
-        Ok(Self { inner: Arc::new(model) })
+        let model = Arc::new(run(py, move || CollisionModel::new(g, clearance))?);
+        Ok(Self { planners: Arc::new(PlannerPool::new(model.clone())), inner: model })
     }
 
     #[getter]

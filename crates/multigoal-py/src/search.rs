@@ -2,7 +2,6 @@
 
 use multigoal_core::cell::Cell;
 use multigoal_core::pipeline::batch::find_paths as core_find_paths;
-use multigoal_core::pipeline::tour::find_path as core_find_path;
 use multigoal_core::problem::{PointQueries, PointQuery};
 use multigoal_core::termination::Termination;
 use numpy::PyReadonlyArray2;
@@ -24,12 +23,12 @@ pub fn find_path<'py>(
     goal: (i64, i64),
     settings: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.inner.clone();
+    let (m, pool) = (model.inner.clone(), model.planners.clone());
     let parsed = tour_settings(py, settings)?;
     let (a, b) = (Cell::new(start.0, start.1), Cell::new(goal.0, goal.1));
     let segment = run(py, move || {
         let stop = Termination::within_seconds(parsed.time_limit);
-        Ok(core_find_path(&PointQuery::new(m, a, b, parsed)?, &stop))
+        Ok(pool.find_path(&PointQuery::new(m, a, b, parsed)?, &stop))
     })?;
     path_result(py, &segment)
 }

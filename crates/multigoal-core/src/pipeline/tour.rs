@@ -1,9 +1,11 @@
 //! The single-robot pipeline: order the goals, plan each segment, enhance, assemble.
 
+use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 use crate::cell::total;
 use crate::error::Result;
+use crate::map::collision::CollisionModel;
 use crate::options::{Distance, Order};
 use crate::order::geodesic::{geodesic_candidates, GEODESIC_CANDIDATES, GEODESIC_FULL_LIMIT};
 use crate::order::local_search::improve_tour_sparse;
@@ -11,7 +13,7 @@ use crate::order::{distance_matrix, order_matrix};
 use crate::pipeline::segment::plan_segment;
 use crate::problem::{PointQuery, TourProblem};
 use crate::segment::astar::astar;
-use crate::segment::planners::SegmentPlanners;
+use crate::segment::planners::{PlannerState, SegmentPlanners};
 use crate::settings::LocalSearchSettings;
 use crate::solution::{elapsed_ms, stop_of, unvisited_goals, PlanStatus, RobotPlan, Segment, Timings, TourPlan};
 use crate::termination::Termination;
@@ -80,10 +82,93 @@ pub fn plan_tour(problem: &TourProblem, stop: &Termination) -> Result<TourPlan> 
 
 /// The path of a point-to-point query (planner, fallback, enhancement), as one segment.
 pub fn find_path(query: &PointQuery, stop: &Termination) -> Segment {
+    find_path_with(SegmentPlanners::new(query.model()), query, stop).0
+}
+
+fn find_path_with<'m>(
+    mut planners: SegmentPlanners<'m>,
+    query: &PointQuery,
+    stop: &Termination,
+) -> (Segment, SegmentPlanners<'m>) {
     let (a, b) = query.ends();
-    let mut planners = SegmentPlanners::new(query.model());
     let mut timings = Timings::default();
     let mut segment = plan_segment(&mut planners, query.settings(), &[a, b], (0, 1), &mut timings, stop);
     segment.to_goal = None;
-    segment
+    (segment, planners)
+}
+
+/// Point queries over one model that reuse the planners' search state from query to query: a
+/// search state is sized to the whole grid (and JPS fills jump tables as it goes), which costs
+/// more than a short query itself. Safe to share between threads; each query takes an idle
+/// state (or makes one) and gives it back, and at most one state per core is kept.
+pub struct PlannerPool {
+    model: Arc<CollisionModel>,
+    idle: Mutex<Vec<PlannerState>>,
+    keep: usize,
+}
+
+impl PlannerPool {
+    /// An empty pool for queries over `model`.
+    pub fn new(model: Arc<CollisionModel>) -> Self {
+        let keep = std::thread::available_parallelism().map_or(1, std::num::NonZeroUsize::get);
+        Self { model, idle: Mutex::new(Vec::new()), keep }
+    }
+
+    /// [`find_path`] with a kept search state. A query over another model than the pool's is
+    /// planned with a fresh state.
+    pub fn find_path(&self, query: &PointQuery, stop: &Termination) -> Segment {
+        if !Arc::ptr_eq(query.model_arc(), &self.model) {
+            return find_path(query, stop);
+        }
+        let state = self.idle.lock().map(|mut idle| idle.pop()).unwrap_or_default().unwrap_or_default();
+        let (segment, planners) = find_path_with(SegmentPlanners::with_state(query.model(), state), query, stop);
+        if let Ok(mut idle) = self.idle.lock() {
+            if idle.len() < self.keep {
+                idle.push(planners.into_state());
+            }
+        }
+        segment
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cell::Cell;
+    use crate::map::grid::OccupancyGrid;
+    use crate::options::{Enhance, Planner};
+    use crate::settings::TourSettings;
+
+    /// Every planner, its state kept from query to query (JPS's jump tables filled by earlier
+    /// queries, BNM's and A*'s stamps), answers each query as a fresh one does; a query over
+    /// another model is answered with a state of its own.
+    #[test]
+    fn a_pooled_query_equals_a_fresh_one() {
+        let grid = OccupancyGrid::from_rows(&[
+            "......@.........",
+            "..@...@...@@@...",
+            "..@...@.....@...",
+            "..@.........@...",
+            "@@@@@@@@@.@@@...",
+            "...@............",
+            "...@....@@@@@@..",
+            "................",
+        ])
+        .unwrap();
+        let model = Arc::new(CollisionModel::new(Arc::new(grid), 0.5).unwrap());
+        let pool = PlannerPool::new(model.clone());
+        let cells: Vec<Cell> =
+            (0..model.grid().cell_count()).map(|i| model.grid().cell(i)).filter(|&c| model.is_free_cell(c)).collect();
+        for planner in [Planner::AStar, Planner::Jps, Planner::Bnm, Planner::Theta, Planner::Exact] {
+            let settings = TourSettings { planner, enhance: Enhance::Pem, ..TourSettings::default() };
+            for k in 0..40 {
+                let (a, b) = (cells[(k * 7) % cells.len()], cells[(k * 13 + 5) % cells.len()]);
+                let query = PointQuery::new(model.clone(), a, b, settings).unwrap();
+                assert_eq!(pool.find_path(&query, &Termination::never()), find_path(&query, &Termination::never()));
+            }
+        }
+        let other = Arc::new(CollisionModel::new(model.grid_arc().clone(), 0.5).unwrap());
+        let query = PointQuery::new(other, cells[0], cells[9], TourSettings::default()).unwrap();
+        assert_eq!(pool.find_path(&query, &Termination::never()), find_path(&query, &Termination::never()));
+    }
 }

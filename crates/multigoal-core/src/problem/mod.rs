@@ -246,6 +246,11 @@ impl PointQuery {
         &self.model
     }
 
+    /// The shared handle of the collision model.
+    pub fn model_arc(&self) -> &Arc<CollisionModel> {
+        &self.model
+    }
+
     /// Start and goal.
     pub fn ends(&self) -> (Cell, Cell) {
         (self.start, self.goal)

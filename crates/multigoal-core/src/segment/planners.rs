@@ -27,6 +27,17 @@ pub struct RawPath {
 /// A planner's answer: the path, or why there is none.
 pub type Raw = std::result::Result<RawPath, Failure>;
 
+/// The reusable search state of the planners over one model: buffers sized to its grid and the
+/// tables they fill as they search (JPS jumps, convex corners). Kept between queries by
+/// [`crate::pipeline::tour::PlannerPool`], so a query pays only for what it touches.
+#[derive(Default)]
+pub struct PlannerState {
+    astar: Option<AStar>,
+    jps: Option<Jps>,
+    bnm: Option<Bnm>,
+    corners: Option<Vec<Corner>>,
+}
+
 /// The planners of one tour, with their reusable search state.
 pub struct SegmentPlanners<'m> {
     model: &'m CollisionModel,
@@ -52,7 +63,19 @@ fn searched(status: SearchStatus, planner: Planner, path: impl FnOnce() -> RawPa
 impl<'m> SegmentPlanners<'m> {
     /// Planners over `model`; their state is allocated on first use.
     pub fn new(model: &'m CollisionModel) -> Self {
-        Self { model, astar: None, jps: None, bnm: None, corners: None }
+        Self::with_state(model, PlannerState::default())
+    }
+
+    /// Planners over `model` that go on with `state`, which must come from planners over the
+    /// same model ([`SegmentPlanners::into_state`]).
+    pub fn with_state(model: &'m CollisionModel, state: PlannerState) -> Self {
+        let PlannerState { astar, jps, bnm, corners } = state;
+        Self { model, astar, jps, bnm, corners }
+    }
+
+    /// The search state, to go on with over the same model.
+    pub fn into_state(self) -> PlannerState {
+        PlannerState { astar: self.astar, jps: self.jps, bnm: self.bnm, corners: self.corners }
     }
 
     /// The collision model the planners search.
