@@ -1,0 +1,68 @@
+"""`order best` against LKH-3 (elkai, runs=1) on uniform random points, in one process: the
+gap of our tour to elkai's and both times, per point count and time budget.
+
+    python benchmarks/lkh_gap.py [--sizes 200,1000,5000] [--budgets 1,10] [--seeds 3]
+
+elkai needs integer distances: both tours are measured on the same matrix of Euclidean
+distances x 1000 rounded, over points in a 1000 x 1000 square. Our time is the whole
+`order_goals` call (its `best_time_limit_ms` is the budget); a budget that is overrun shows as
+time above it. elkai (`pip install elkai`, in benchmarks/requirements.txt) is optional: without
+it only our lengths and times are printed. It takes minutes at 5000 points.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+import multigoal
+
+
+def tour_length(d: np.ndarray, tour: list[int]) -> int:
+    """The closed tour's length on the integer matrix."""
+    return int(sum(d[a, b] for a, b in zip(tour, tour[1:] + tour[:1], strict=True)))
+
+
+def matrix(points: np.ndarray) -> np.ndarray:
+    diff = points[:, None, :] - points[None, :, :]
+    return np.rint(np.hypot(diff[..., 0], diff[..., 1]) * 1000).astype(np.int64)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--sizes", default="200,1000,2000,5000", help="point counts, comma-separated")
+    parser.add_argument("--budgets", default="1,10", help="time budgets of order best, seconds")
+    parser.add_argument("--seeds", type=int, default=3, help="point sets per size")
+    args = parser.parse_args()
+    try:
+        import elkai  # type: ignore[import-untyped, import-not-found, unused-ignore]
+    except ImportError:
+        elkai = None
+        print("elkai not installed: our lengths and times only")
+    print("| n | seed | budget s | best length | best s | elkai length | elkai s | gap to elkai | time / elkai |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for n in (int(v) for v in args.sizes.split(",")):
+        for seed in range(args.seeds):
+            points = np.random.default_rng(seed).random((n, 2)) * 1000
+            d = matrix(points)
+            ref, ref_s = math.nan, math.nan  # float: NaN without elkai
+            if elkai is not None:
+                t = time.perf_counter()
+                ref = tour_length(d, list(elkai.DistanceMatrix(d.tolist()).solve_tsp(runs=1))[:n])
+                ref_s = time.perf_counter() - t
+            for budget in (float(v) for v in args.budgets.split(",")):
+                t = time.perf_counter()
+                tour = multigoal.order_goals(points, order="best", seed=seed, best_time_limit_ms=budget * 1000)
+                ours_s = time.perf_counter() - t
+                ours = tour_length(d, list(tour))
+                gap = 100 * (ours / ref - 1) if math.isfinite(ref) else math.nan
+                print(f"| {n} | {seed} | {budget:g} | {ours} | {ours_s:.2f} | {ref} | {ref_s:.2f} | {gap:.2f}% | "
+                      f"{ours_s / ref_s:.2f} |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
