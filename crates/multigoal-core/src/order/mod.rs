@@ -78,7 +78,16 @@ pub fn order_matrix(d: &[f64], n: usize, settings: &TourSettings, stop: &Termina
 /// As [`order_matrix`].
 pub fn order_points(points: &[Point], settings: &TourSettings, stop: &Termination) -> Result<Vec<usize>> {
     crate::problem::goals::check_goal_count(points.len())?;
-    order_matrix(&euclidean_matrix(points), points.len(), settings, stop)
+    // `best`'s time budget counts from here: building the matrix of thousands of points is part
+    // of the ordering a caller waits for
+    if settings.order != Order::Best {
+        return order_matrix(&euclidean_matrix(points), points.len(), settings, stop);
+    }
+    let stop = stop.at_most_ms(settings.local_search.time_limit_ms);
+    let ls = LocalSearchSettings { seed: settings.seed, ..settings.local_search };
+    ls.validate()?;
+    // the matrix moves into the search: no copy of its n x n entries
+    improve_tour(&DistanceMatrix::new(euclidean_matrix(points), points.len())?, &ls, &stop)
 }
 
 /// Length of the closed tour `order` under the distance `dist`.

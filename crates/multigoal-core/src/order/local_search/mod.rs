@@ -84,11 +84,20 @@ pub fn improve_tour(d: &DistanceMatrix, settings: &LocalSearchSettings, stop: &T
     }
     let stop = stop.at_most_ms(settings.time_limit_ms);
     let raw = d.as_slice();
-    let w = DistanceMatrix::derived((0..n * n).map(|k| 0.5 * (raw[k] + raw[(k % n) * n + k / n])).collect(), n);
+    // A symmetric matrix is its own mean (0.5 * (a + a) == a exactly): no second n x n copy,
+    // which at 5000 goals is 200 MB and a good part of a one-second budget.
+    let symmetric = (0..n).all(|i| (i + 1..n).all(|j| raw[i * n + j] == raw[j * n + i]));
+    let mean;
+    let w: &DistanceMatrix = if symmetric {
+        d
+    } else {
+        mean = DistanceMatrix::derived((0..n * n).map(|k| 0.5 * (raw[k] + raw[(k % n) * n + k / n])).collect(), n);
+        &mean
+    };
     let k = settings.neighbours.min(n - 1);
     let neigh = w.neighbour_lists(k);
     let first: Vec<usize> = (0..=n).map(|i| i * k).collect();
-    let greedy = greedy_edge(&w, &neigh, &first);
+    let greedy = greedy_edge(w, &neigh, &first);
     let nearest = nearest_neighbour(n, |a, b| w.get(a, b));
     let initial = if tour_length(&greedy, |a, b| w.get(a, b)) <= tour_length(&nearest, |a, b| w.get(a, b)) {
         greedy

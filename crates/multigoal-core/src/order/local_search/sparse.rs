@@ -20,6 +20,17 @@ pub(crate) trait Metric {
     fn dist(&self, a: usize, b: usize) -> f64;
 }
 
+impl<M: Metric> Metric for &M {
+    fn size(&self) -> usize {
+        (**self).size()
+    }
+
+    #[inline]
+    fn dist(&self, a: usize, b: usize) -> f64 {
+        (**self).dist(a, b)
+    }
+}
+
 impl Metric for crate::order::matrix::DistanceMatrix {
     fn size(&self) -> usize {
         self.len()
