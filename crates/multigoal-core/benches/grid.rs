@@ -5,8 +5,6 @@
 //! Run with `cargo bench -p multigoal-core --bench grid`.
 
 use std::hint::black_box;
-use std::path::Path;
-use std::sync::Arc;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use rand::{RngExt, SeedableRng};
@@ -15,27 +13,18 @@ use rand_chacha::ChaCha8Rng;
 use multigoal_core::cell::Cell;
 use multigoal_core::map::collision::CollisionModel;
 use multigoal_core::map::distance_field::distance_field;
-use multigoal_core::map::grid::OccupancyGrid;
 use multigoal_core::order::geodesic::geodesic_matrix;
 use multigoal_core::segment::astar::astar;
 use multigoal_core::termination::Termination;
+
+#[path = "common/movingai.rs"]
+mod movingai;
 
 /// Cells of the geodesic matrix: 50 robots and 200 goals, the fleet scale of the split mode.
 const MATRIX_CELLS: usize = 250;
 
 /// Starts of the fleet matrix benchmark (the first cells).
 const FLEET_STARTS: usize = 50;
-
-/// A MovingAI map of the shared benchmark data (beside the project), if present.
-fn movingai(name: &str) -> Option<CollisionModel> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/movingai/maps").join(name);
-    let text = std::fs::read_to_string(path).ok()?;
-    let rows: Vec<&str> = text.lines().skip_while(|l| l.trim() != "map").skip(1).collect();
-    let (w, h) = (rows[0].len(), rows.len());
-    let blocked = rows.iter().flat_map(|r| r.chars().map(|c| !matches!(c, '.' | 'G' | 'S'))).collect();
-    let grid = OccupancyGrid::new(w, h, blocked, w * h).ok()?;
-    CollisionModel::new(Arc::new(grid), 0.5).ok()
-}
 
 fn free_cells(model: &CollisionModel, n: usize, seed: u64) -> Vec<Cell> {
     let grid = model.grid();
@@ -46,7 +35,7 @@ fn free_cells(model: &CollisionModel, n: usize, seed: u64) -> Vec<Cell> {
 
 #[allow(clippy::print_stderr, reason = "a bench says why it measured nothing")]
 fn fields(c: &mut Criterion) {
-    let Some(model) = movingai("maze512-8-0.map") else {
+    let Some(model) = movingai::movingai("maze512-8-0") else {
         eprintln!("grid benches skipped: shared data not found beside the project");
         return;
     };

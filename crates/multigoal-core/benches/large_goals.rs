@@ -11,13 +11,10 @@
 //! counts); `-- --test` runs one small case and checks that both paths give valid tours of
 //! nearly the same length.
 
-use std::path::Path;
-use std::sync::Arc;
 use std::time::Instant;
 
 use multigoal_core::cell::Cell;
 use multigoal_core::map::collision::CollisionModel;
-use multigoal_core::map::grid::OccupancyGrid;
 use multigoal_core::order::geodesic::{geodesic_candidates, geodesic_matrix, GEODESIC_CANDIDATES};
 use multigoal_core::order::local_search::{improve_tour, improve_tour_sparse};
 use multigoal_core::order::matrix::DistanceMatrix;
@@ -26,18 +23,12 @@ use multigoal_core::segment::astar::astar;
 use multigoal_core::settings::LocalSearchSettings;
 use multigoal_core::termination::Termination;
 
+#[path = "common/movingai.rs"]
+mod movingai;
+use movingai::movingai;
+
 /// Most goals of the full-matrix path (5000 goals take minutes and 400 MB).
 const FULL_MAX: usize = 2000;
-
-fn movingai(name: &str) -> Option<CollisionModel> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/movingai/maps").join(name);
-    let text = std::fs::read_to_string(path).ok()?;
-    let rows: Vec<&str> = text.lines().skip_while(|l| l.trim() != "map").skip(1).collect();
-    let (w, h) = (rows[0].len(), rows.len());
-    let blocked = rows.iter().flat_map(|r| r.chars().map(|c| !matches!(c, '.' | 'G' | 'S'))).collect();
-    let grid = OccupancyGrid::new(w, h, blocked, w * h).ok()?;
-    CollisionModel::new(Arc::new(grid), 0.5).ok()
-}
 
 /// The tour's length with every edge measured by A*.
 fn geodesic_length(model: &CollisionModel, goals: &[Cell], tour: &[usize]) -> f64 {
@@ -98,7 +89,7 @@ fn main() {
     if counts.is_empty() {
         counts = if test { vec![300] } else { vec![1000, 5000] };
     }
-    let maps: &[&str] = if test { &["maze512-8-0.map"] } else { &["random512-10-0.map", "maze512-8-0.map"] };
+    let maps: &[&str] = if test { &["maze512-8-0"] } else { &["random512-10-0", "maze512-8-0"] };
     // the kicks of both paths stop on a count, so that they do the same work on any machine
     let ls = LocalSearchSettings { max_kicks: Some(2000), time_limit_ms: 60_000.0, ..LocalSearchSettings::default() };
     println!("| map | goals | path | distances ms | order ms | distance memory MB | tour length (A*) |");

@@ -6,38 +6,23 @@
 //! Run with `cargo bench -p multigoal-core --bench search`.
 
 use std::hint::black_box;
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
 
 use criterion::{criterion_group, criterion_main, Criterion};
 
 use multigoal_core::cell::Cell;
-use multigoal_core::map::collision::CollisionModel;
-use multigoal_core::map::grid::OccupancyGrid;
 use multigoal_core::segment::astar::AStar;
 use multigoal_core::segment::jps::Jps;
 use multigoal_core::termination::Termination;
+
+#[path = "common/movingai.rs"]
+mod movingai;
+use movingai::{data, movingai};
 
 /// Maps of the benchmark: a city (256 x 256) and random obstacles (512 x 512).
 const MAPS: [&str; 2] = ["Berlin_1_256", "random512-10-0"];
 
 /// Queries per map, evenly spread over its scenario file (short to long).
 const QUERIES: usize = 20;
-
-/// The shared MovingAI data beside the project.
-fn data() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/movingai")
-}
-
-/// A MovingAI map at clearance 0.5 (no corner cutting), if present.
-fn movingai(name: &str) -> Option<CollisionModel> {
-    let text = std::fs::read_to_string(data().join("maps").join(format!("{name}.map"))).ok()?;
-    let rows: Vec<&str> = text.lines().skip_while(|l| l.trim() != "map").skip(1).collect();
-    let (w, h) = (rows[0].len(), rows.len());
-    let blocked = rows.iter().flat_map(|r| r.chars().map(|c| !matches!(c, '.' | 'G' | 'S'))).collect();
-    let grid = OccupancyGrid::new(w, h, blocked, w * h).ok()?;
-    CollisionModel::new(Arc::new(grid), 0.5).ok()
-}
 
 /// `QUERIES` scenario queries (start, goal, optimal length), start != goal.
 fn scenario(name: &str) -> Option<Vec<(Cell, Cell, f64)>> {

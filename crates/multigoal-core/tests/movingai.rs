@@ -2,34 +2,22 @@
 //! (beside the project): every length equals the scenario's optimum, every JPS path is a chain
 //! of free unit moves of the model. Skipped, saying so, when the data are absent.
 
-use std::path::{Path, PathBuf};
-use std::sync::Arc;
-
 use multigoal_core::map::collision::{CollisionModel, DIRECTIONS};
 use multigoal_core::segment::astar::AStar;
 use multigoal_core::segment::jps::Jps;
 use multigoal_core::segment::SearchStatus;
 use multigoal_core::termination::Termination;
-use multigoal_core::{Cell, OccupancyGrid};
+use multigoal_core::Cell;
+
+#[path = "../benches/common/movingai.rs"]
+mod movingai;
+use movingai::{data, movingai as model};
 
 /// Every map of the data with a scenario file of point queries.
 const MAPS: [&str; 6] = ["arena", "den312d", "Berlin_1_256", "32room_000", "random512-10-0", "maze512-8-0"];
 
 /// Queries per map, evenly spread over its scenario file (short to long).
 const QUERIES: usize = 25;
-
-fn data() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/movingai")
-}
-
-fn model(name: &str) -> Option<CollisionModel> {
-    let text = std::fs::read_to_string(data().join("maps").join(format!("{name}.map"))).ok()?;
-    let rows: Vec<&str> = text.lines().skip_while(|l| l.trim() != "map").skip(1).collect();
-    let (w, h) = (rows[0].len(), rows.len());
-    let blocked = rows.iter().flat_map(|r| r.chars().map(|c| !matches!(c, '.' | 'G' | 'S'))).collect();
-    let grid = OccupancyGrid::new(w, h, blocked, w * h).expect("a valid map");
-    Some(CollisionModel::new(Arc::new(grid), 0.5).expect("a valid clearance"))
-}
 
 fn queries(name: &str) -> Vec<(Cell, Cell, f64)> {
     let text = std::fs::read_to_string(data().join("scen").join(format!("{name}.map.scen"))).expect("a scenario");
