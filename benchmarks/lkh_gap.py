@@ -1,7 +1,10 @@
 """`order best` against LKH-3 (elkai, runs=1) on uniform random points, in one process: the
 gap of our tour to elkai's and both times, per point count and time budget.
 
-    python benchmarks/lkh_gap.py [--sizes 200,1000,5000] [--budgets 1,10] [--seeds 3]
+    python benchmarks/lkh_gap.py [--sizes 200,1000,2000] [--budgets 1,5,10] [--seeds 3]
+
+Rows per point set and budget, then a summary per size and budget: mean and worst gap, mean
+time, and time as a fraction of elkai's.
 
 elkai needs integer distances: both tours are measured on the same matrix of Euclidean
 distances x 1000 rounded, over points in a 1000 x 1000 square. Our time is the whole
@@ -28,7 +31,8 @@ def tour_length(d: np.ndarray, tour: list[int]) -> int:
 
 def matrix(points: np.ndarray) -> np.ndarray:
     diff = points[:, None, :] - points[None, :, :]
-    return np.rint(np.hypot(diff[..., 0], diff[..., 1]) * 1000).astype(np.int64)
+    d: np.ndarray = np.rint(np.hypot(diff[..., 0], diff[..., 1]) * 1000).astype(np.int64)
+    return d
 
 
 def main() -> int:
@@ -44,6 +48,7 @@ def main() -> int:
         print("elkai not installed: our lengths and times only")
     print("| n | seed | budget s | best length | best s | elkai length | elkai s | gap to elkai | time / elkai |")
     print("|---|---|---|---|---|---|---|---|---|")
+    rows: list[tuple[int, float, float, float, float]] = []
     for n in (int(v) for v in args.sizes.split(",")):
         for seed in range(args.seeds):
             points = np.random.default_rng(seed).random((n, 2)) * 1000
@@ -59,9 +64,23 @@ def main() -> int:
                 ours_s = time.perf_counter() - t
                 ours = tour_length(d, list(tour))
                 gap = 100 * (ours / ref - 1) if math.isfinite(ref) else math.nan
+                rows.append((n, budget, gap, ours_s, ref_s))
                 print(f"| {n} | {seed} | {budget:g} | {ours} | {ours_s:.2f} | {ref} | {ref_s:.2f} | {gap:.2f}% | "
                       f"{ours_s / ref_s:.2f} |", flush=True)
+    summarise(rows)
     return 0
+
+
+def summarise(rows: list[tuple[int, float, float, float, float]]) -> None:
+    """Mean and worst gap, mean times, per size and budget."""
+    print("\n| n | budget s | point sets | mean gap | worst gap | best s | elkai s | time / elkai |")
+    print("|---|---|---|---|---|---|---|---|")
+    for key in sorted({(n, b) for n, b, *_ in rows}):
+        cell = [r for r in rows if (r[0], r[1]) == key]
+        gaps = [r[2] for r in cell]
+        ours, ref = (sum(r[k] for r in cell) / len(cell) for k in (3, 4))
+        print(f"| {key[0]} | {key[1]:g} | {len(cell)} | {sum(gaps) / len(gaps):.3f}% | {max(gaps):.3f}% | {ours:.2f} | "
+              f"{ref:.1f} | {ours / ref:.3f} |")
 
 
 if __name__ == "__main__":

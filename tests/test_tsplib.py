@@ -506,3 +506,31 @@ def test_huge_dimension_is_refused_before_allocation(tmp_path: Path) -> None:
     with pytest.raises(GoalFormatError, match="DIMENSION 1000000000000 is above the limit of 1000000 nodes") as exc:
         load_tsp(path)
     assert exc.value.line == 2 and exc.value.path == path
+
+
+def rounded_matrix(inst: TspInstance) -> np.ndarray:
+    """The TSPLIB EUC_2D distances: Euclidean, rounded to the nearest integer."""
+    xy = np.asarray(inst.coords, dtype=float)
+    return np.floor(np.hypot(*(xy[:, None, :] - xy[None, :, :]).transpose(2, 0, 1)) + 0.5)
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2])
+@pytest.mark.parametrize("name", sorted(SHARED_INSTANCES))
+def test_best_order_is_optimal_on_every_shared_instance(name: str, seed: int) -> None:
+    """`solve_tsp(best)` on the TSPLIB distances reaches the published optimum (eil51 included)
+    within its default budget of one second, for every seed tried."""
+    import multigoal
+
+    inst = load_tsp(shared_dir() / f"{name}.tsp")
+    tour = multigoal.solve_tsp(rounded_matrix(inst), order="best", seed=seed)
+    assert sorted(tour) == list(range(inst.dimension))
+    assert tsplib_length(inst.coords, tour) == SHARED_INSTANCES[name]
+
+
+@pytest.mark.parametrize("name", VENDORED)
+def test_best_order_is_optimal_on_the_vendored_instances(name: str) -> None:
+    import multigoal
+
+    inst = load_tsp(DATA / f"{name}.tsp")
+    tour = multigoal.solve_tsp(rounded_matrix(inst), order="best")
+    assert tsplib_length(inst.coords, tour) == SHARED_INSTANCES[name]

@@ -25,7 +25,8 @@ __all__ = ["DISTANCES", "ENHANCERS", "FALLBACKS", "GA_DEFAULTS", "MODES", "OBJEC
 
 #: Goal orderings (the core's table: :func:`multigoal.options.option` ``("order")`` has each
 #: one's doc): ``ga`` the paper's genetic algorithm, ``nearest``, ``given``, ``exact`` Held-Karp
-#: (optimal; up to ``exact_limit`` goals), ``best`` greedy + 2-opt + Or-opt + kicks.
+#: (optimal; up to ``exact_limit`` goals), ``best`` iterated Lin-Kernighan (anytime: more
+#: ``best_time_limit_ms`` gives shorter tours on thousands of goals).
 ORDERS = choices("order")
 #: Distances the ordering minimises: ``euclidean`` (obstacles ignored, as in the paper) or
 #: ``geodesic`` (shortest 8-connected path lengths at the clearance).

@@ -79,7 +79,7 @@ choice_enum!(
         /// Held-Karp: optimal, for small goal sets.
         Exact = "exact": "Held-Karp, optimal (up to exact_limit goals)",
         /// Greedy construction, 2-opt, Or-opt and kicks: the strongest heuristic.
-        Best = "best": "greedy construction, 2-opt, Or-opt and kicks (the strong heuristic)",
+        Best = "best": "iterated Lin-Kernighan: greedy construction, Lin-Kernighan and Or-opt moves, kicks; anytime (the strong heuristic)",
     }
 );
 

@@ -84,8 +84,13 @@ impl GaSettings {
 pub struct LocalSearchSettings {
     /// Wall-time budget in milliseconds (a safety cap when `max_kicks` is set).
     pub time_limit_ms: f64,
-    /// Stop after this many kicks in a row that do not shorten the tour.
+    /// Stop after this many kicks in a row that do not shorten the tour, or after
+    /// `stall_kicks_per_goal` times the number of goals where that is more (see
+    /// [`LocalSearchSettings::stall_limit`]).
     pub max_stall_kicks: usize,
+    /// Kicks in a row without improvement allowed per goal: large instances keep improving
+    /// for as long as the time limit lets them, small ones stop once they have settled.
+    pub stall_kicks_per_goal: usize,
     /// Stop after this many kicks in all; set it (with a generous time limit) for results
     /// that do not depend on the speed of the machine.
     pub max_kicks: Option<usize>,
@@ -96,14 +101,28 @@ pub struct LocalSearchSettings {
 }
 
 impl Default for LocalSearchSettings {
-    /// One second at most, and 10 000 kicks without improvement: enough to settle instances of
-    /// a few hundred goals (see the TSPLIB measurement in the tests).
+    /// One second at most, and 3000 kicks without improvement or 20 per goal, whichever is
+    /// more: enough to settle instances of a few hundred goals (see the TSPLIB measurement in
+    /// the tests), while thousands of goals use the whole budget.
     fn default() -> Self {
-        Self { time_limit_ms: 1000.0, max_stall_kicks: 10_000, max_kicks: None, neighbours: 10, seed: 0 }
+        Self {
+            time_limit_ms: 1000.0,
+            max_stall_kicks: 3_000,
+            stall_kicks_per_goal: 20,
+            max_kicks: None,
+            neighbours: 10,
+            seed: 0,
+        }
     }
 }
 
 impl LocalSearchSettings {
+    /// Kicks in a row without improvement after which a run over `n` goals stops.
+    #[must_use]
+    pub fn stall_limit(&self, n: usize) -> usize {
+        self.max_stall_kicks.max(self.stall_kicks_per_goal.saturating_mul(n))
+    }
+
     /// Checks the ranges.
     ///
     /// # Errors

@@ -17,7 +17,7 @@ use crate::options::{Distance, Order};
 use crate::order::ga::ga_tour;
 use crate::order::geodesic::geodesic_matrix;
 use crate::order::held_karp::{check_limit, held_karp};
-use crate::order::local_search::improve_tour;
+use crate::order::local_search::{improve_tour, improve_tour_points};
 use crate::order::matrix::DistanceMatrix;
 use crate::order::nearest::nearest_neighbour;
 use crate::settings::LocalSearchSettings;
@@ -83,11 +83,14 @@ pub fn order_points(points: &[Point], settings: &TourSettings, stop: &Terminatio
     if settings.order != Order::Best {
         return order_matrix(&euclidean_matrix(points), points.len(), settings, stop);
     }
-    let stop = stop.at_most_ms(settings.local_search.time_limit_ms);
+    if let Some(p) = points.iter().position(|p| !(p.x.is_finite() && p.y.is_finite())) {
+        return Err(crate::error::PlanError::InvalidParameter {
+            name: "points",
+            message: format!("point {p} is ({}, {}): coordinates must be finite", points[p].x, points[p].y),
+        });
+    }
     let ls = LocalSearchSettings { seed: settings.seed, ..settings.local_search };
-    ls.validate()?;
-    // the matrix moves into the search: no copy of its n x n entries
-    improve_tour(&DistanceMatrix::new(euclidean_matrix(points), points.len())?, &ls, &stop)
+    improve_tour_points(points, &ls, stop)
 }
 
 /// Length of the closed tour `order` under the distance `dist`.

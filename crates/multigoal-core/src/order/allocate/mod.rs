@@ -103,6 +103,8 @@ impl Default for AllocateSettings {
             local_search: LocalSearchSettings {
                 time_limit_ms: 200.0,
                 max_stall_kicks: 500,
+                // a route is reordered after every round: a light search, not an anytime one
+                stall_kicks_per_goal: 0,
                 max_kicks: Some(5000),
                 ..LocalSearchSettings::default()
             },

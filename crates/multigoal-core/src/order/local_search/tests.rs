@@ -1,6 +1,10 @@
 //! Tests of the local search: brute force on small instances, TSPLIB optima, the stop.
 use super::*;
+use crate::cell::Point;
 use crate::error::PlanError;
+use cyclic::CyclicTour;
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
 
 /// [`improve_tour`] on a raw matrix, checked as [`crate::order::order_matrix`] does.
 fn ls(d: &[f64], n: usize, s: &LocalSearchSettings) -> Result<Vec<usize>> {
@@ -159,31 +163,49 @@ fn bad_inputs_are_refused() {
 }
 
 #[test]
-fn or_opt_moves_keep_the_tour_consistent() {
-    // Random Or-opt and 2-opt moves on a small ring, checked against a recomputed length.
+fn moves_and_kicks_keep_the_tour_consistent() {
+    // Lin-Kernighan, Or-opt moves and kicks on small rings, each checked against a recomputed
+    // length, and the journal undoing all of them.
     let mut rng = ChaCha8Rng::seed_from_u64(8);
-    for n in 4..12 {
+    for n in (4..12).chain([40]) {
         let d = euclidean(&random_points(n, &mut rng));
-        let k = n - 1;
+        let k = (n - 1).min(8);
         let dm = DistanceMatrix::new(d.clone(), n).unwrap();
         let neigh = dm.neighbour_lists(k);
-        let mut s = Search::new(dm.clone(), neigh, k, (0..n).collect());
+        let mut s: Search<_, ArrayTour> = Search::new(dm.clone(), neigh, k, (0..n).collect());
+        let start = s.length();
         for _ in 0..200 {
             let a = rng.random_range(0..n);
-            let before = tour_length(&s.tour.order, |a, b| dm.get(a, b));
-            if let Some((mv, gain)) = s.best_move(a) {
-                s.apply(mv);
-                let after = tour_length(&s.tour.order, |a, b| dm.get(a, b));
-                assert!((before - after - gain).abs() < 1e-9, "n = {n}, {mv:?}");
+            let before = s.length();
+            let gain = s.lk_move(a);
+            assert!((before - s.length() - gain).abs() < 1e-9, "n = {n}: Lin-Kernighan");
+            assert!(gain == 0.0 || gain > s.eps);
+            let before = s.length();
+            if let Some((mv, gain)) = s.best_or_move(a) {
+                s.apply_or_move(mv);
+                assert!((before - s.length() - gain).abs() < 1e-9, "n = {n}, {mv:?}");
             }
-            let before = tour_length(&s.tour.order, |a, b| dm.get(a, b));
+            let before = s.length();
             let delta = s.kick(&mut rng);
-            let after = tour_length(&s.tour.order, |a, b| dm.get(a, b));
-            assert!((after - before - delta).abs() < 1e-9, "n = {n}: kick");
-            for (i, &g) in s.tour.order.iter().enumerate() {
-                assert_eq!(s.tour.pos[g], i);
-            }
+            assert!((s.length() - before - delta).abs() < 1e-9, "n = {n}: kick");
         }
+        s.undo_to(0);
+        assert!((s.length() - start).abs() < 1e-9, "n = {n}: undo");
+        let mut order = vec![0; n];
+        s.tour.write_order(0, &mut order);
+        assert!(order == (0..n).collect::<Vec<_>>() || order[1..].iter().eq((1..n).rev().collect::<Vec<_>>().iter()));
+    }
+}
+
+#[test]
+fn points_give_the_tours_of_their_matrix() {
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    for n in [4, 9, 60, 300] {
+        let pts = random_points(n, &mut rng);
+        let points: Vec<Point> = pts.iter().map(|&(x, y)| Point { x, y }).collect();
+        let s = settings(300, n as u64);
+        let from_points = improve_tour_points(&points, &s, &Termination::never()).unwrap();
+        assert_eq!(from_points, ls(&euclidean(&pts), n, &s).unwrap(), "n = {n}");
     }
 }
 

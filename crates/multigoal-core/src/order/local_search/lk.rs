@@ -1,0 +1,107 @@
+//! The Lin-Kernighan move: a variable-depth sequence of 2-opt reversals that all share the
+//! goal `t1`, each chosen over the candidate lists by the gain it leaves open, kept up to the
+//! prefix that shortens the tour most.
+//!
+//! With `t2` next to `t1`, a step removes the edge (t1, t2), joins `t2` to a candidate `t3`
+//! and removes the edge from `t3` to its neighbour `t4` on the side of `t2`: reversing the
+//! path from `t2` to `t4` closes the tour again with the edge (t4, t1), and `t4` is the next
+//! step's `t2`. A step must keep the gain positive (the removed edges outweigh the added ones
+//! before the closing edge), never removes an edge the move added, and the first levels try
+//! several candidates ([`BREADTH`]) with backtracking; one to three steps are the 2-opt and
+//! the sequential 3-opt moves (a segment moved with reversal among them), deeper ones the
+//! rest of the sequence.
+
+use super::cyclic::CyclicTour;
+use super::search::Search;
+use super::sparse::Metric;
+
+/// Candidates tried at the first levels of a move; deeper levels take the best one alone.
+const BREADTH: [usize; 3] = [5, 3, 2];
+
+/// Steps of one move at most.
+const MAX_DEPTH: usize = 10;
+
+impl<M: Metric, T: CyclicTour> Search<M, T> {
+    /// The best Lin-Kernighan move from goal `t1` (towards either of its neighbours), applied
+    /// and journaled; the goals whose edges changed are queued. Returns the gain (0.0: the
+    /// tour is unchanged).
+    pub(super) fn lk_move(&mut self, t1: usize) -> f64 {
+        for t2 in [self.tour.succ(t1), self.tour.pred(t1)] {
+            let mark = self.journal.len();
+            if let Some(delta) = self.lk_level(t1, t2, 0, 0.0, -self.eps, mark) {
+                for k in mark..self.journal.len() {
+                    for g in self.journal[k] {
+                        self.push(g);
+                    }
+                }
+                return -delta;
+            }
+        }
+        0.0
+    }
+
+    /// One level: `delta` is how much longer the tour is than at the start of the move (which
+    /// began at journal entry `mark`). Leaves the tour `Some(delta)` shorter than `target`
+    /// (`delta < target`), or restores it and returns `None`.
+    fn lk_level(&mut self, t1: usize, t2: usize, level: usize, delta: f64, target: f64, mark: usize) -> Option<f64> {
+        let forward = self.tour.succ(t1) == t2;
+        // Gain of the move so far before its closing edge (t2, t1).
+        let open = self.dist(t1, t2) - delta;
+        let breadth = BREADTH.get(level).copied().unwrap_or(1);
+        let mut options = [(f64::NEG_INFINITY, 0, 0); 5];
+        let after_t2 = self.tour.step(t2, forward);
+        for (t3, d23) in self.candidates(t2) {
+            let g1 = open - d23;
+            if g1 <= self.eps || t3 == t1 || t3 == after_t2 {
+                continue;
+            }
+            let t4 = self.tour.step(t3, !forward);
+            if self.added_since(mark, t3, t4) {
+                continue;
+            }
+            let value = g1 + self.dist(t3, t4);
+            if value > options[breadth - 1].0 {
+                // Insertion into the few best so far, best first.
+                let mut k = breadth - 1;
+                while k > 0 && options[k - 1].0 < value {
+                    options[k] = options[k - 1];
+                    k -= 1;
+                }
+                options[k] = (value, t3, t4);
+            }
+        }
+        let here = self.journal.len();
+        for &(value, t3, t4) in &options[..breadth] {
+            if value == f64::NEG_INFINITY {
+                break;
+            }
+            self.flip(t1, t2, t4, t3);
+            let closed = delta + self.dist(t2, t3) + self.dist(t1, t4) - self.dist(t1, t2) - self.dist(t3, t4);
+            if closed < target {
+                // Shorter: look for a longer prefix that is shorter still.
+                return self.lk_deeper(t1, t4, level, closed, closed - self.eps, mark).or(Some(closed));
+            }
+            if let Some(found) = self.lk_deeper(t1, t4, level, closed, target, mark) {
+                return Some(found);
+            }
+            self.undo_to(here);
+        }
+        None
+    }
+
+    fn lk_deeper(&mut self, t1: usize, t2: usize, level: usize, delta: f64, target: f64, mark: usize) -> Option<f64> {
+        if level + 1 < MAX_DEPTH {
+            self.lk_level(t1, t2, level + 1, delta, target, mark)
+        } else {
+            None
+        }
+    }
+
+    /// Whether the edge (a, b) was added by the move that began at journal entry `mark`.
+    fn added_since(&self, mark: usize, a: usize, b: usize) -> bool {
+        self.journal[mark..].iter().any(|&[p, q, r, s]| {
+            let e = (a.min(b), a.max(b));
+            e == (p.min(r), p.max(r)) || e == (q.min(s), q.max(s))
+        })
+    }
+}

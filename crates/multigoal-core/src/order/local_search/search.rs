@@ -1,0 +1,237 @@
+//! One run of the iterated local search: the tour, its candidate lists, the queue of goals to
+//! look at, the journal of reversals that lets a rejected kick be undone, and the best tour.
+
+use std::collections::VecDeque;
+
+use rand::{RngExt, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::cyclic::CyclicTour;
+use super::sparse::Metric;
+use super::{KICKS_PER_POLL, MAX_KICK_SEGMENT, RELATIVE_EPS};
+use crate::order::tour_length;
+use crate::settings::LocalSearchSettings;
+use crate::termination::{Termination, POLL_EVERY};
+
+/// State of one run: distances, candidate lists, the current and the best tour.
+pub(super) struct Search<M: Metric, T: CyclicTour> {
+    pub(super) w: M,
+    pub(super) n: usize,
+    /// The candidates of goal g are `neigh[first[g]..first[g + 1]]`.
+    neigh: Vec<usize>,
+    /// `cand_dist[k]` is the distance from a goal to its candidate `neigh[k]`.
+    cand_dist: Vec<f64>,
+    first: Vec<usize>,
+    pub(super) tour: T,
+    queue: VecDeque<usize>,
+    queued: Vec<bool>,
+    /// Smallest gain that counts, so that rounding noise cannot make the search cycle.
+    pub(super) eps: f64,
+    pub(super) best: Vec<usize>,
+    /// Every 2-opt move since the last accepted state, as `[a, b, c, d]` of
+    /// [`CyclicTour::two_opt_move`]: undone in reverse order, they restore it without a copy of
+    /// the tour (which at thousands of goals costs more than the kick itself).
+    pub(super) journal: Vec<[usize; 4]>,
+    /// Pops of the queue since the start, to poll the [`Termination`] every [`POLL_EVERY`].
+    pops: usize,
+    /// The [`Termination`] said to stop: the local search left the queue.
+    halted: bool,
+}
+
+impl<M: Metric, T: CyclicTour> Search<M, T> {
+    /// A search whose goals all have `k` candidates, listed in turn in `neigh`.
+    #[cfg(test)]
+    pub(super) fn new(w: M, neigh: Vec<usize>, k: usize, initial: Vec<usize>) -> Self {
+        let first = (0..=w.size()).map(|i| i * k).collect();
+        Self::with_lists(w, neigh, first, initial)
+    }
+
+    pub(super) fn with_lists(w: M, neigh: Vec<usize>, first: Vec<usize>, initial: Vec<usize>) -> Self {
+        let n = w.size();
+        debug_assert_eq!(initial.len(), n);
+        let eps = (RELATIVE_EPS * tour_length(&initial, |a, b| w.dist(a, b)) / n as f64).max(f64::MIN_POSITIVE);
+        let cand_dist = (0..n)
+            .flat_map(|g| (first[g]..first[g + 1]).map(move |k| (g, k)))
+            .map(|(g, k)| w.dist(g, neigh[k]))
+            .collect();
+        Self {
+            w,
+            n,
+            neigh,
+            cand_dist,
+            first,
+            tour: T::from_order(&initial),
+            queue: VecDeque::new(),
+            queued: vec![false; n],
+            eps,
+            best: initial,
+            journal: Vec::new(),
+            pops: 0,
+            halted: false,
+        }
+    }
+
+    #[inline]
+    pub(super) fn dist(&self, a: usize, b: usize) -> f64 {
+        self.w.dist(a, b)
+    }
+
+    /// The candidates of `g` with their distances from `g`.
+    pub(super) fn candidates(&self, g: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
+        let range = self.first[g]..self.first[g + 1];
+        self.neigh[range.clone()].iter().copied().zip(self.cand_dist[range].iter().copied())
+    }
+
+    pub(super) fn push(&mut self, g: usize) {
+        if !self.queued[g] {
+            self.queued[g] = true;
+            self.queue.push_back(g);
+        }
+    }
+
+    /// A 2-opt move, journaled.
+    pub(super) fn flip(&mut self, a: usize, b: usize, c: usize, d: usize) {
+        self.tour.two_opt_move(a, b, c, d);
+        self.journal.push([a, b, c, d]);
+    }
+
+    /// Undoes the journaled moves after the first `mark`.
+    pub(super) fn undo_to(&mut self, mark: usize) {
+        while self.journal.len() > mark {
+            let [a, b, c, d] = self.journal.pop().unwrap_or_default();
+            self.tour.two_opt_move(a, c, b, d);
+        }
+    }
+
+    /// Length of the current tour.
+    pub(super) fn length(&self) -> f64 {
+        let (mut g, mut total) = (0, 0.0);
+        for _ in 0..self.n {
+            let next = self.tour.succ(g);
+            total += self.dist(g, next);
+            g = next;
+        }
+        total
+    }
+
+    fn save_best(&mut self) {
+        let start = self.best[0];
+        self.tour.write_order(start, &mut self.best);
+    }
+
+    /// Local search from the best tour, starting at the ends of `edges` (whose distances
+    /// changed); the result is the new best tour.
+    pub(super) fn repair(&mut self, edges: &[(usize, usize)], stop: &Termination) {
+        self.tour = T::from_order(&self.best);
+        for &(a, b) in edges {
+            self.push(a);
+            self.push(b);
+        }
+        self.local_search(stop);
+        self.journal.clear();
+        self.save_best();
+    }
+
+    /// Local search, kicks, acceptance; leaves the best tour found in `self.best`.
+    pub(super) fn run(&mut self, settings: &LocalSearchSettings, stop: &Termination) {
+        let mut rng = ChaCha8Rng::seed_from_u64(settings.seed);
+        for i in 0..self.n {
+            self.push(self.best[i]);
+        }
+        self.local_search(stop);
+        self.journal.clear();
+        let mut current = self.length();
+        let mut best = current;
+        self.save_best();
+        let tol = RELATIVE_EPS * current.max(f64::MIN_POSITIVE);
+        let stall_limit = settings.stall_limit(self.n);
+        let (mut kicks, mut stall) = (0usize, 0usize);
+        while stall < stall_limit && settings.max_kicks.is_none_or(|m| kicks < m) {
+            if self.halted || (kicks % KICKS_PER_POLL == 0 && stop.stopped()) {
+                break;
+            }
+            kicks += 1;
+            let delta = self.kick(&mut rng) - self.local_search(stop);
+            if delta <= tol {
+                // Not longer: keep it, also on a plateau, so the walk can cross it.
+                current += delta;
+                self.journal.clear();
+                if current < best - tol {
+                    best = current;
+                    self.save_best();
+                    stall = 0;
+                    continue;
+                }
+            } else {
+                self.undo_to(0);
+            }
+            stall += 1;
+        }
+    }
+
+    /// Applies improving moves from the queued goals until none is left or `stop` says to
+    /// stop (then [`Search::halted`] is set); returns the gain.
+    pub(super) fn local_search(&mut self, stop: &Termination) -> f64 {
+        let mut gain = 0.0;
+        while let Some(g) = self.queue.pop_front() {
+            self.queued[g] = false;
+            self.pops += 1;
+            if self.pops % POLL_EVERY == 0 && stop.stopped() {
+                self.halted = true;
+                break;
+            }
+            let g_lk = self.lk_move(g);
+            if g_lk > 0.0 {
+                gain += g_lk;
+                self.push(g);
+            } else if let Some((mv, g_mv)) = self.best_or_move(g) {
+                gain += g_mv;
+                self.apply_or_move(mv);
+            }
+        }
+        gain
+    }
+
+    /// Swaps two adjacent random segments of 1 to [`MAX_KICK_SEGMENT`] goals (a double bridge,
+    /// which no sequence of improving 2-opt moves undoes, confined to a short stretch of the
+    /// tour); returns how much longer the tour got. Cut points chosen near each other in the
+    /// plane but anywhere on the tour (random walks over the candidate lists) were tried and
+    /// gave longer tours in the same time.
+    pub(super) fn kick(&mut self, rng: &mut ChaCha8Rng) -> f64 {
+        let n = self.tour.len();
+        let max_len = MAX_KICK_SEGMENT.min((n - 2) / 2).max(1);
+        let (l1, l2) = (rng.random_range(1..=max_len), rng.random_range(1..=max_len));
+        let a = rng.random_range(0..n);
+        let walk = |mut g: usize, steps: usize| {
+            for _ in 0..steps {
+                g = self.tour.succ(g);
+            }
+            g
+        };
+        let b2 = walk(a, l1);
+        let c2 = walk(b2, l2);
+        self.segment_swap(a, b2, c2)
+    }
+
+    /// a B C nx -> a C B nx, where B runs from the goal after `a` to `b2` and C from the goal
+    /// after `b2` to `c2` (forward, both non-empty); returns how much longer the tour got.
+    fn segment_swap(&mut self, a: usize, b2: usize, c2: usize) -> f64 {
+        let (b1, c1, nx) = (self.tour.succ(a), self.tour.succ(b2), self.tour.succ(c2));
+        let delta = self.dist(a, c1) + self.dist(c2, b1) + self.dist(b2, nx)
+            - self.dist(a, b1)
+            - self.dist(b2, c1)
+            - self.dist(c2, nx);
+        // a B C nx -> a C' B' nx -> a C B' nx -> a C B nx.
+        self.flip(a, b1, c2, nx);
+        if c1 != c2 {
+            self.flip(a, c2, c1, b2);
+        }
+        if b1 != b2 {
+            self.flip(c2, b2, b1, nx);
+        }
+        for g in [a, b1, b2, c1, c2, nx] {
+            self.push(g);
+        }
+        delta
+    }
+}
