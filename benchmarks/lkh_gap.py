@@ -1,7 +1,7 @@
 """`order best` against LKH-3 (elkai, runs=1) on uniform random points, in one process: the
 gap of our tour to elkai's and both times, per point count and time budget.
 
-    python benchmarks/lkh_gap.py [--sizes 200,1000,2000] [--budgets 1,5,10] [--seeds 3]
+    python benchmarks/lkh_gap.py [--sizes 200,1000,2000] [--budgets 1,5,10] [--seeds 3] [--out FILE]
 
 Rows per point set and budget, then a summary per size and budget: mean and worst gap, mean
 time, and time as a fraction of elkai's.
@@ -16,8 +16,10 @@ it only our lengths and times are printed. It takes minutes at 5000 points.
 from __future__ import annotations
 
 import argparse
+import datetime
 import math
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -40,14 +42,16 @@ def main() -> int:
     parser.add_argument("--sizes", default="200,1000,2000,5000", help="point counts, comma-separated")
     parser.add_argument("--budgets", default="1,10", help="time budgets of order best, seconds")
     parser.add_argument("--seeds", type=int, default=3, help="point sets per size")
+    parser.add_argument("--out", type=Path, help="also write the summary (and rows) as a Markdown section")
     args = parser.parse_args()
     try:
         import elkai  # type: ignore[import-untyped, import-not-found, unused-ignore]
     except ImportError:
         elkai = None
         print("elkai not installed: our lengths and times only")
-    print("| n | seed | budget s | best length | best s | elkai length | elkai s | gap to elkai | time / elkai |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    lines = ["| n | seed | budget s | best length | best s | elkai length | elkai s | gap to elkai | time / elkai |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    print("\n".join(lines))
     rows: list[tuple[int, float, float, float, float]] = []
     for n in (int(v) for v in args.sizes.split(",")):
         for seed in range(args.seeds):
@@ -65,22 +69,48 @@ def main() -> int:
                 ours = tour_length(d, list(tour))
                 gap = 100 * (ours / ref - 1) if math.isfinite(ref) else math.nan
                 rows.append((n, budget, gap, ours_s, ref_s))
-                print(f"| {n} | {seed} | {budget:g} | {ours} | {ours_s:.2f} | {ref} | {ref_s:.2f} | {gap:.2f}% | "
-                      f"{ours_s / ref_s:.2f} |", flush=True)
-    summarise(rows)
+                lines.append(f"| {n} | {seed} | {budget:g} | {ours} | {ours_s:.2f} | {ref} | {ref_s:.2f} | "
+                             f"{gap:.3f}% | {ours_s / ref_s:.3f} |")
+                print(lines[-1], flush=True)
+    summary = summarise(rows)
+    print("\n" + "\n".join(summary))
+    if args.out is not None:
+        write_section(args, summary, lines)
     return 0
 
 
-def summarise(rows: list[tuple[int, float, float, float, float]]) -> None:
-    """Mean and worst gap, mean times, per size and budget."""
-    print("\n| n | budget s | point sets | mean gap | worst gap | best s | elkai s | time / elkai |")
-    print("|---|---|---|---|---|---|---|---|")
+def write_section(args: argparse.Namespace, summary: list[str], lines: list[str]) -> None:
+    """The summary and the rows as a section of the benchmark results; appended to `args.out`
+    when it already holds rows of other sizes (a second invocation with other sizes)."""
+    command = (f"`python benchmarks/lkh_gap.py --sizes {args.sizes} --budgets {args.budgets} "
+               f"--seeds {args.seeds} --out {args.out}`")
+    text = "\n".join([f"Command: {command}, {datetime.date.today().isoformat()}.", "", *summary, "",
+                      "<details><summary>every run</summary>", "", *lines, "", "</details>", ""])
+    old = args.out.read_text(encoding="utf-8") if args.out.is_file() else HEADER
+    args.out.write_text(old + "\n" + text, encoding="utf-8")
+
+
+#: The start of the Markdown file of `--out`.
+HEADER = """## lkh_gap: `order best` against LKH-3 (elkai, runs=1) on uniform random points
+
+Both tours on the same integer matrix (Euclidean x 1000, rounded) over points in a 1000 x 1000
+square; gap of our tour to elkai's, our time (the whole `order_goals` call with
+`best_time_limit_ms` = the budget) and elkai's, in one process. Not part of `make bench` (elkai
+takes minutes at 5000 points).
+"""
+
+
+def summarise(rows: list[tuple[int, float, float, float, float]]) -> list[str]:
+    """Mean and worst gap, mean times, per size and budget, as Markdown table lines."""
+    out = ["| n | budget s | point sets | mean gap | worst gap | best s | elkai s | time / elkai |",
+           "|---|---|---|---|---|---|---|---|"]
     for key in sorted({(n, b) for n, b, *_ in rows}):
         cell = [r for r in rows if (r[0], r[1]) == key]
         gaps = [r[2] for r in cell]
         ours, ref = (sum(r[k] for r in cell) / len(cell) for k in (3, 4))
-        print(f"| {key[0]} | {key[1]:g} | {len(cell)} | {sum(gaps) / len(gaps):.3f}% | {max(gaps):.3f}% | {ours:.2f} | "
-              f"{ref:.1f} | {ours / ref:.3f} |")
+        out.append(f"| {key[0]} | {key[1]:g} | {len(cell)} | {sum(gaps) / len(gaps):.3f}% | {max(gaps):.3f}% | "
+                   f"{ours:.2f} | {ref:.1f} | {ours / ref:.3f} |")
+    return out
 
 
 if __name__ == "__main__":

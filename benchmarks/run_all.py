@@ -3,6 +3,8 @@
 ``--suites``: every suite of ``multigoal bench`` into ``benchmarks/results/``, then
 ``benchmarks/RESULTS.md`` (every suite's table, the machine, the command and the date). Without
 it: also the scripts that are not suites (view size, render speed, fleet acceptance).
+``--results-only``: only rewrite ``benchmarks/RESULTS.md`` from what ``results/`` holds, e.g.
+after ``python benchmarks/lkh_gap.py --out benchmarks/results/lkh_gap.md``.
 """
 
 from __future__ import annotations
@@ -40,6 +42,16 @@ def run_suites() -> int:
     for suite in SUITES:
         command = [sys.executable, "-m", "multigoal.cli", "bench", suite, "--out", str(RESULTS)]
         status |= subprocess.call(command, cwd=HERE.parent)
+    write_results()
+    return status
+
+
+#: Sections of RESULTS.md written by scripts outside `make bench` (kept when it is rewritten).
+EXTRA_SECTIONS = ["lkh_gap"]
+
+
+def write_results() -> None:
+    """RESULTS.md from the suites' Markdown tables in results/ (and the extra sections there)."""
     parts = ["# Benchmark results", "",
              f"Machine: {machine()}.  ",
              f"Command: `make bench` (`multigoal bench SUITE --out benchmarks/results` for each of "
@@ -51,11 +63,17 @@ def run_suites() -> int:
         md = RESULTS / f"{suite}.md"
         if md.is_file():
             parts += [md.read_text(encoding="utf-8").replace("## ", "## ", 1), f"![{suite}](results/{suite}.png)", ""]
+    for name in EXTRA_SECTIONS:
+        md = RESULTS / f"{name}.md"
+        if md.is_file():
+            parts += [md.read_text(encoding="utf-8"), ""]
     (HERE / "RESULTS.md").write_text("\n".join(parts), encoding="utf-8")
-    return status
 
 
 def main() -> int:
+    if "--results-only" in sys.argv[1:]:
+        write_results()
+        return 0
     status = run_suites()
     if "--suites" not in sys.argv[1:]:
         for script, *args in SCRIPTS:

@@ -9,7 +9,9 @@
 //! before the closing edge), never removes an edge the move added, and the first levels try
 //! several candidates ([`BREADTH`]) with backtracking; one to three steps are the 2-opt and
 //! the sequential 3-opt moves (a segment moved with reversal among them), deeper ones the
-//! rest of the sequence.
+//! rest of the sequence. Where no reversal step leads anywhere, Lin-Kernighan's alternate
+//! first step (`lk_alternate`) tries the sequential 3-opt move that moves a segment without
+//! reversing it, of any length, and goes on from there.
 
 use super::cyclic::CyclicTour;
 use super::search::Search;
@@ -28,7 +30,10 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
     pub(super) fn lk_move(&mut self, t1: usize) -> f64 {
         for t2 in [self.tour.succ(t1), self.tour.pred(t1)] {
             let mark = self.journal.len();
-            if let Some(delta) = self.lk_level(t1, t2, 0, 0.0, -self.eps, mark) {
+            // the alternate step only where the reversal steps found nothing: tried first, it
+            // gave longer tours in the same time (measured on random points)
+            let found = self.lk_level(t1, t2, 0, 0.0, -self.eps, mark).or_else(|| self.lk_alternate(t1, t2, mark));
+            if let Some(delta) = found {
                 for k in mark..self.journal.len() {
                     for g in self.journal[k] {
                         self.push(g);
@@ -86,6 +91,64 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
             }
             self.undo_to(here);
         }
+        None
+    }
+
+    /// Lin-Kernighan's alternate first step: (t3, t4) with t4 on the far side of t3, which
+    /// alone would split the tour in two, mended by (t5, t6) inside the split-off cycle. The
+    /// result is the segment swap t1 [t2..t5][t6..t3] t4 -> t1 [t6..t3][t2..t5] t4 (a pure
+    /// sequential 3-opt move, no reversal), which the reversal steps cannot reach; the search
+    /// goes on from (t1, t6) like after any step.
+    pub(super) fn lk_alternate(&mut self, t1: usize, t2: usize, mark: usize) -> Option<f64> {
+        let forward = self.tour.succ(t1) == t2;
+        let d12 = self.dist(t1, t2);
+        let mut best = (f64::NEG_INFINITY, 0, 0, 0, 0);
+        let after_t2 = self.tour.step(t2, forward);
+        for (t3, d23) in self.candidates(t2) {
+            let g1 = d12 - d23;
+            if g1 <= self.eps || t3 == t1 || t3 == after_t2 {
+                continue;
+            }
+            let t4 = self.tour.step(t3, forward);
+            if t4 == t1 {
+                continue;
+            }
+            let g2 = g1 + self.dist(t3, t4);
+            for (t5, d45) in self.candidates(t4) {
+                let g3 = g2 - d45;
+                // t5 and t6 after it both in the cycle t2..t3
+                let inside = if forward { self.tour.between(t2, t5, t3) } else { self.tour.between(t3, t5, t2) };
+                if g3 <= self.eps || !inside || t5 == t3 {
+                    continue;
+                }
+                let t6 = self.tour.step(t5, forward);
+                let value = g3 + self.dist(t5, t6);
+                if value > best.0 {
+                    best = (value, t3, t4, t5, t6);
+                }
+            }
+        }
+        let (value, t3, t4, t5, t6) = best;
+        if value == f64::NEG_INFINITY {
+            return None;
+        }
+        let here = self.journal.len();
+        let delta = self.dist(t2, t3) + self.dist(t4, t5) + self.dist(t6, t1)
+            - self.dist(t1, t2)
+            - self.dist(t3, t4)
+            - self.dist(t5, t6);
+        if forward {
+            self.segment_swap(t1, t5, t3);
+        } else {
+            self.segment_swap(t4, t6, t2);
+        }
+        if delta < -self.eps {
+            return self.lk_deeper(t1, t6, 0, delta, delta - self.eps, mark).or(Some(delta));
+        }
+        if let Some(found) = self.lk_deeper(t1, t6, 0, delta, -self.eps, mark) {
+            return Some(found);
+        }
+        self.undo_to(here);
         None
     }
 

@@ -135,8 +135,7 @@ pub fn improve_tour_points(points: &[Point], settings: &LocalSearchSettings, sto
     }
     let stop = stop.at_most_ms(settings.time_limit_ms);
     let k = settings.neighbours.min(n - 1);
-    let neigh = points::nearest_points(points, k);
-    let first: Vec<usize> = (0..=n).map(|i| i * k).collect();
+    let (neigh, first) = (points::nearest_points(points, k), (0..=n).map(|i| i * k).collect());
     let tour = search_from_construction(&w, neigh, first, settings, &stop);
     Ok(orient(tour, &w))
 }

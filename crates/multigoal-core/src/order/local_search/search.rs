@@ -210,12 +210,17 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
         };
         let b2 = walk(a, l1);
         let c2 = walk(b2, l2);
-        self.segment_swap(a, b2, c2)
+        let touched = [a, self.tour.succ(a), b2, self.tour.succ(b2), c2, self.tour.succ(c2)];
+        let delta = self.segment_swap(a, b2, c2);
+        for g in touched {
+            self.push(g);
+        }
+        delta
     }
 
     /// a B C nx -> a C B nx, where B runs from the goal after `a` to `b2` and C from the goal
     /// after `b2` to `c2` (forward, both non-empty); returns how much longer the tour got.
-    fn segment_swap(&mut self, a: usize, b2: usize, c2: usize) -> f64 {
+    pub(super) fn segment_swap(&mut self, a: usize, b2: usize, c2: usize) -> f64 {
         let (b1, c1, nx) = (self.tour.succ(a), self.tour.succ(b2), self.tour.succ(c2));
         let delta = self.dist(a, c1) + self.dist(c2, b1) + self.dist(b2, nx)
             - self.dist(a, b1)
@@ -228,9 +233,6 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
         }
         if b1 != b2 {
             self.flip(c2, b2, b1, nx);
-        }
-        for g in [a, b1, b2, c1, c2, nx] {
-            self.push(g);
         }
         delta
     }

@@ -162,17 +162,17 @@ fn bad_inputs_are_refused() {
     }
 }
 
-#[test]
-fn moves_and_kicks_keep_the_tour_consistent() {
-    // Lin-Kernighan, Or-opt moves and kicks on small rings, each checked against a recomputed
-    // length, and the journal undoing all of them.
+/// Lin-Kernighan moves (and their alternate first step), Or-opt moves and kicks on small
+/// rings, each checked against a recomputed length, and the journal undoing all of them.
+fn check_moves<T: CyclicTour>() {
     let mut rng = ChaCha8Rng::seed_from_u64(8);
-    for n in (4..12).chain([40]) {
+    let mut alternates = 0;
+    for n in (4..12).chain([40, 150]) {
         let d = euclidean(&random_points(n, &mut rng));
         let k = (n - 1).min(8);
         let dm = DistanceMatrix::new(d.clone(), n).unwrap();
         let neigh = dm.neighbour_lists(k);
-        let mut s: Search<_, ArrayTour> = Search::new(dm.clone(), neigh, k, (0..n).collect());
+        let mut s: Search<_, T> = Search::new(dm.clone(), neigh, k, (0..n).collect());
         let start = s.length();
         for _ in 0..200 {
             let a = rng.random_range(0..n);
@@ -180,6 +180,15 @@ fn moves_and_kicks_keep_the_tour_consistent() {
             let gain = s.lk_move(a);
             assert!((before - s.length() - gain).abs() < 1e-9, "n = {n}: Lin-Kernighan");
             assert!(gain == 0.0 || gain > s.eps);
+            let (before, mark) = (s.length(), s.journal.len());
+            let t2 = if rng.random_range(0..2) == 0 { s.tour.succ(a) } else { s.tour.pred(a) };
+            match s.lk_alternate(a, t2, mark) {
+                Some(delta) => {
+                    alternates += 1;
+                    assert!(delta < 0.0 && (s.length() - before - delta).abs() < 1e-9, "n = {n}: alternate step");
+                }
+                None => assert!((s.length() - before).abs() < 1e-9 && s.journal.len() == mark),
+            }
             let before = s.length();
             if let Some((mv, gain)) = s.best_or_move(a) {
                 s.apply_or_move(mv);
@@ -195,17 +204,78 @@ fn moves_and_kicks_keep_the_tour_consistent() {
         s.tour.write_order(0, &mut order);
         assert!(order == (0..n).collect::<Vec<_>>() || order[1..].iter().eq((1..n).rev().collect::<Vec<_>>().iter()));
     }
+    assert!(alternates > 10, "the alternate step improved only {alternates} times");
 }
 
 #[test]
-fn points_give_the_tours_of_their_matrix() {
+fn moves_and_kicks_keep_the_array_tour_consistent() {
+    check_moves::<ArrayTour>();
+}
+
+#[test]
+fn moves_and_kicks_keep_the_two_level_tour_consistent() {
+    check_moves::<two_level::TwoLevelTour>();
+}
+
+#[test]
+fn more_kicks_never_give_a_longer_tour() {
+    // The run with more kicks continues the one with fewer (same seed), and its best tour is
+    // never longer; on 1500 points the extra kicks shorten it.
+    let mut rng = ChaCha8Rng::seed_from_u64(14);
+    let points: Vec<Point> = random_points(1500, &mut rng).into_iter().map(|(x, y)| Point { x, y }).collect();
+    let lengths: Vec<f64> = [0, 100, 3000]
+        .iter()
+        .map(|&kicks| {
+            let tour = improve_tour_points(&points, &settings(kicks, 3), &Termination::never()).unwrap();
+            tour_length(&tour, |a, b| points[a].distance(points[b]))
+        })
+        .collect();
+    assert!(lengths[1] <= lengths[0] && lengths[2] < lengths[1], "{lengths:?}");
+}
+
+#[test]
+fn the_two_level_tour_gives_a_search_of_the_same_quality() {
+    let mut rng = ChaCha8Rng::seed_from_u64(15);
+    let n = 400;
+    let dm = DistanceMatrix::new(euclidean(&random_points(n, &mut rng)), n).unwrap();
+    let k = 10;
+    let run = |search: &mut dyn FnMut() -> Vec<usize>| {
+        let tour = search();
+        let mut rotated = tour.clone();
+        let zero = rotated.iter().position(|&g| g == 0).unwrap();
+        rotated.rotate_left(zero);
+        assert_tour(&rotated, n);
+        tour_length(&tour, |a, b| dm.get(a, b))
+    };
+    let s = settings(2000, 1);
+    let array = run(&mut || {
+        let mut search: Search<_, ArrayTour> = Search::new(&dm, dm.neighbour_lists(k), k, (0..n).collect());
+        search.run(&s, &Termination::never());
+        search.best
+    });
+    let listed = run(&mut || {
+        let mut search: Search<_, two_level::TwoLevelTour> =
+            Search::new(&dm, dm.neighbour_lists(k), k, (0..n).collect());
+        search.run(&s, &Termination::never());
+        search.best
+    });
+    assert!((listed / array - 1.0).abs() < 0.01, "array {array}, two-level {listed}");
+}
+
+#[test]
+fn points_give_tours_as_short_as_their_matrix() {
+    // The same search; distances computed when read may differ from the matrix's in the last
+    // bit, which can only change ties.
     let mut rng = ChaCha8Rng::seed_from_u64(12);
     for n in [4, 9, 60, 300] {
         let pts = random_points(n, &mut rng);
         let points: Vec<Point> = pts.iter().map(|&(x, y)| Point { x, y }).collect();
         let s = settings(300, n as u64);
         let from_points = improve_tour_points(&points, &s, &Termination::never()).unwrap();
-        assert_eq!(from_points, ls(&euclidean(&pts), n, &s).unwrap(), "n = {n}");
+        assert_tour(&from_points, n);
+        let d = euclidean(&pts);
+        let (a, b) = (length(&from_points, &d, n), length(&ls(&d, n, &s).unwrap(), &d, n));
+        assert!((a / b - 1.0).abs() < 0.005, "n = {n}: {a} against {b}");
     }
 }
 
