@@ -26,6 +26,15 @@ import numpy as np
 import multigoal
 
 
+def make_points(n: int, seed: int, layout: str) -> np.ndarray:
+    """`n` points in a 1000 x 1000 square: uniform, or around 15 uniform centres."""
+    rng = np.random.default_rng(seed)
+    if layout == "uniform":
+        return rng.random((n, 2)) * 1000
+    centres = rng.random((15, 2)) * 1000
+    return centres[rng.integers(0, 15, n)] + rng.normal(0, 20, (n, 2))
+
+
 def tour_length(d: np.ndarray, tour: list[int]) -> int:
     """The closed tour's length on the integer matrix."""
     return int(sum(d[a, b] for a, b in zip(tour, tour[1:] + tour[:1], strict=True)))
@@ -42,6 +51,8 @@ def main() -> int:
     parser.add_argument("--sizes", default="200,1000,2000,5000", help="point counts, comma-separated")
     parser.add_argument("--budgets", default="1,10", help="time budgets of order best, seconds")
     parser.add_argument("--seeds", type=int, default=3, help="point sets per size")
+    parser.add_argument("--layout", choices=["uniform", "clustered"], default="uniform",
+                        help="uniform points, or Gaussian clusters (15, sigma 20) as goal sets in rooms often are")
     parser.add_argument("--out", type=Path, help="also write the summary (and rows) as a Markdown section")
     args = parser.parse_args()
     try:
@@ -55,7 +66,7 @@ def main() -> int:
     rows: list[tuple[int, float, float, float, float]] = []
     for n in (int(v) for v in args.sizes.split(",")):
         for seed in range(args.seeds):
-            points = np.random.default_rng(seed).random((n, 2)) * 1000
+            points = make_points(n, seed, args.layout)
             d = matrix(points)
             ref, ref_s = math.nan, math.nan  # float: NaN without elkai
             if elkai is not None:
@@ -83,18 +94,19 @@ def write_section(args: argparse.Namespace, summary: list[str], lines: list[str]
     """The summary and the rows as a section of the benchmark results; appended to `args.out`
     when it already holds rows of other sizes (a second invocation with other sizes)."""
     command = (f"`python benchmarks/lkh_gap.py --sizes {args.sizes} --budgets {args.budgets} "
-               f"--seeds {args.seeds} --out {args.out}`")
-    text = "\n".join([f"Command: {command}, {datetime.date.today().isoformat()}.", "", *summary, "",
+               f"--seeds {args.seeds} --layout {args.layout} --out {args.out}`")
+    text = "\n".join([f"{args.layout.capitalize()} points. Command: {command}, {datetime.date.today().isoformat()}.",
+                      "", *summary, "",
                       "<details><summary>every run</summary>", "", *lines, "", "</details>", ""])
     old = args.out.read_text(encoding="utf-8") if args.out.is_file() else HEADER
     args.out.write_text(old + "\n" + text, encoding="utf-8")
 
 
 #: The start of the Markdown file of `--out`.
-HEADER = """## lkh_gap: `order best` against LKH-3 (elkai, runs=1) on uniform random points
+HEADER = """## lkh_gap: `order best` against LKH-3 (elkai, runs=1) on random points
 
 Both tours on the same integer matrix (Euclidean x 1000, rounded) over points in a 1000 x 1000
-square; gap of our tour to elkai's, our time (the whole `order_goals` call with
+square (uniform, or in 15 Gaussian clusters); gap of our tour to elkai's, our time (the whole `order_goals` call with
 `best_time_limit_ms` = the budget) and elkai's, in one process. Not part of `make bench` (elkai
 takes minutes at 5000 points).
 """

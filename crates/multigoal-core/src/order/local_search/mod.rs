@@ -1,27 +1,32 @@
-//! Goal ordering by iterated local search: the strongest heuristic of the crate, seeded and
-//! deterministic.
+//! Goal ordering by iterated Lin-Kernighan search: the strongest heuristic of the crate,
+//! seeded and deterministic.
 //!
-//! 1. Construction: the greedy-edge tour (shortest candidate edges first, fragments joined by
+//! 1. Candidate lists: the `neighbours` nearest goals of each goal; for points also the
+//!    nearest goal in each quadrant around it (LKH's quadrant candidates), so that clustered
+//!    goals keep candidates in the neighbouring clusters.
+//! 2. Construction: the greedy-edge tour (shortest candidate edges first, fragments joined by
 //!    nearest endpoint), or the nearest-neighbour tour where that is shorter (up to
-//!    [`NEAREST_CHECK_LIMIT`] goals: it costs n^2 distance reads).
-//! 2. Local search to a local optimum of Lin-Kernighan moves (variable-depth sequences of
-//!    2-opt reversals, see `lk.rs`) and Or-opt moves (a segment of 1 to 3 goals moved
-//!    elsewhere, in either orientation). Moves are only tried towards the `neighbours` nearest
-//!    goals of a goal, and a queue of "dirty" goals (don't-look bits) keeps the work near the
-//!    last change.
-//! 3. Iterated local search: a random segment-swap kick (the double bridge, which no sequence
-//!    of improving 2-opt moves undoes) on a short stretch of the tour, local search from the
-//!    six goals it touched, and the result is kept when it is not longer, else undone from the
-//!    journal of its reversals. The run stops after
-//!    [`LocalSearchSettings::stall_limit`] kicks in a row without improvement (which grows
-//!    with the number of goals, so that a larger budget keeps buying shorter tours on large
-//!    instances while small ones end as soon as they settle), after `max_kicks` kicks, or
-//!    when the [`Termination`] (with the time limit of the settings on top) says to stop.
+//!    [`NEAREST_CHECK_LIMIT`] goals: it costs n^2 distance reads). From [`TWO_STARTS_FROM`]
+//!    points a second greedy start over the nearest goals alone; each start is searched for a
+//!    share of the budget and the search goes on from the better one.
+//! 3. Local search to a local optimum of Lin-Kernighan moves (variable-depth sequences of
+//!    2-opt reversals with Lin-Kernighan's alternate first step, see `lk.rs`) and Or-opt moves
+//!    (a segment of 1 to 3 goals moved elsewhere, in either orientation), tried towards the
+//!    candidates only, with a queue of "dirty" goals (don't-look bits) that keeps the work
+//!    near the last change.
+//! 4. Iterated local search: a random segment-swap kick (the double bridge, which no sequence
+//!    of improving 2-opt moves undoes) on a stretch of the tour, local search from the six
+//!    goals it touched, and the result is kept when it is not longer, else undone from the
+//!    journal of its reversals. The run stops after [`LocalSearchSettings::stall_limit`] kicks
+//!    in a row without improvement (which grows with the number of goals, so that a larger
+//!    budget keeps buying shorter tours on large instances while small ones end as soon as
+//!    they settle), after `max_kicks` kicks, or when the [`Termination`] (with the time limit
+//!    of the settings on top) says to stop.
 //!
 //! The tour is an array with a position index (`array_tour.rs`), or from [`TWO_LEVEL_FROM`]
-//! goals a two-level doubly-linked list whose reversals cost O(sqrt n) (`two_level.rs`). Wall time is only read to
-//! stop: with `max_kicks` set and a time limit that does not bind, the result depends on the
-//! seed alone.
+//! goals a two-level doubly-linked list whose reversals cost O(sqrt n) (`two_level.rs`). Wall
+//! time is only read to stop: with `max_kicks` set and a time limit that does not bind, the
+//! result depends on the seed alone.
 
 use crate::cell::Point;
 use crate::error::Result;
@@ -44,6 +49,7 @@ mod two_level;
 
 use array_tour::ArrayTour;
 use construct::greedy_edge;
+use cyclic::CyclicTour;
 use search::Search;
 use sparse::Metric;
 pub use sparse::{SparseDistances, UNKNOWN_WEIGHT};
@@ -53,6 +59,14 @@ use two_level::TwoLevelTour;
 /// array's reversals of the shorter side are cheaper on the local moves of the search
 /// (measured: 5000 random points end shorter on the array, 20 000 and 50 000 on the list).
 pub const TWO_LEVEL_FROM: usize = 10_000;
+
+/// Candidates of a point taken from each quadrant around it, beyond its nearest points.
+const PER_QUADRANT: usize = 1;
+
+/// Smallest set of points searched from two starts (see [`improve_tour_points`]): where the
+/// search goes from its start matters more the larger the instance, since kicks only mend the
+/// tour locally, and neither start is better on every kind of goal set.
+pub const TWO_STARTS_FROM: usize = 500;
 
 /// Largest instance whose construction also tries the nearest-neighbour tour.
 pub const NEAREST_CHECK_LIMIT: usize = 2000;
@@ -64,9 +78,11 @@ const KICKS_PER_POLL: usize = 16;
 /// of the tolerance of the acceptance: below it a change is rounding noise.
 const RELATIVE_EPS: f64 = 1e-12;
 
-/// Longest of the two segments a kick swaps: short kicks keep the perturbation local, so the
-/// local search that follows only has a few goals to repair.
-const MAX_KICK_SEGMENT: usize = 50;
+/// Longest of the two segments a kick swaps: short enough that the local search after it has
+/// only a stretch of the tour to repair, long enough to move the tour out of the basin its
+/// start put it in (measured on 1000-5000 random and clustered points: 150 gave shorter tours
+/// in the same time than 10, 25 or 50, and than 400 or more).
+const MAX_KICK_SEGMENT: usize = 150;
 
 /// A short closed tour over the goals of `d`, starting at goal 0; never longer than the
 /// nearest-neighbour tour. `stop`, with `settings.time_limit_ms` on top, ends the kicks (and
@@ -113,7 +129,7 @@ pub fn improve_tour(d: &DistanceMatrix, settings: &LocalSearchSettings, stop: &T
     let k = settings.neighbours.min(n - 1);
     let neigh = w.neighbour_lists(k);
     let first: Vec<usize> = (0..=n).map(|i| i * k).collect();
-    let tour = search_from_construction(w, neigh, first, settings, &stop);
+    let tour = search_from_construction(w, neigh, first, None, settings, &stop);
     Ok(orient(tour, d))
 }
 
@@ -135,16 +151,21 @@ pub fn improve_tour_points(points: &[Point], settings: &LocalSearchSettings, sto
     }
     let stop = stop.at_most_ms(settings.time_limit_ms);
     let k = settings.neighbours.min(n - 1);
-    let (neigh, first) = (points::nearest_points(points, k), (0..=n).map(|i| i * k).collect());
-    let tour = search_from_construction(&w, neigh, first, settings, &stop);
+    let (neigh, first) = points::quadrant_points(points, k, PER_QUADRANT);
+    // a second start, greedy over the nearest points alone: see `TWO_STARTS_FROM`
+    let nearest_lists = (n >= TWO_STARTS_FROM).then(|| points::quadrant_points(points, k, 0));
+    let tour = search_from_construction(&w, neigh, first, nearest_lists, settings, &stop);
     Ok(orient(tour, &w))
 }
 
-/// Construction, then the search; the best tour found.
+/// Construction, then the search; the best tour found. With `second` (candidate lists for a
+/// second greedy start), both starts are searched for a trial share of the budget and the
+/// search goes on from the better one.
 fn search_from_construction<M: Metric>(
     w: M,
     neigh: Vec<usize>,
     first: Vec<usize>,
+    second: Option<(Vec<usize>, Vec<usize>)>,
     settings: &LocalSearchSettings,
     stop: &Termination,
 ) -> Vec<usize> {
@@ -156,12 +177,55 @@ fn search_from_construction<M: Metric>(
             initial = nearest;
         }
     }
+    let mut starts = vec![initial];
+    if let Some((other, other_first)) = second {
+        starts.push(greedy_edge(&w, &other, &other_first));
+    }
     if n >= TWO_LEVEL_FROM {
-        let mut search: Search<M, TwoLevelTour> = Search::with_lists(w, neigh, first, initial);
-        search.run(settings, stop);
+        run_from_starts::<M, TwoLevelTour>(w, neigh, first, starts, settings, stop)
+    } else {
+        run_from_starts::<M, ArrayTour>(w, neigh, first, starts, settings, stop)
+    }
+}
+
+/// Share of the time left (and of `max_kicks`) each start gets before the search keeps only
+/// the better one.
+const TRIAL_SHARE: f64 = 0.15;
+
+/// The search from each start for its trial share, then on from the best start's tour.
+fn run_from_starts<M: Metric, T: CyclicTour>(
+    w: M,
+    neigh: Vec<usize>,
+    first: Vec<usize>,
+    starts: Vec<Vec<usize>>,
+    settings: &LocalSearchSettings,
+    stop: &Termination,
+) -> Vec<usize> {
+    if starts.len() > 1 {
+        let trial_kicks = settings.max_kicks.map(|m| (m as f64 * TRIAL_SHARE) as usize);
+        let trial = LocalSearchSettings { max_kicks: trial_kicks, ..*settings };
+        let kicks_used = trial_kicks.unwrap_or(0) * starts.len();
+        let mut best: Option<(f64, Vec<usize>)> = None;
+        for start in starts {
+            let mut search: Search<&M, T> = Search::with_lists(&w, neigh.clone(), first.clone(), start);
+            search.run(&trial, &stop.share(TRIAL_SHARE));
+            let length = tour_length(&search.best, |a, b| w.dist(a, b));
+            if best.as_ref().is_none_or(|(shortest, _)| length < *shortest) {
+                best = Some((length, search.best));
+            }
+        }
+        let rest = LocalSearchSettings {
+            // new kicks, not those of the trial again
+            seed: settings.seed ^ 0x9E37_79B9_7F4A_7C15,
+            max_kicks: settings.max_kicks.map(|m| m.saturating_sub(kicks_used)),
+            ..*settings
+        };
+        let mut search: Search<M, T> = Search::with_lists(w, neigh, first, best.map(|b| b.1).unwrap_or_default());
+        search.run(&rest, stop);
         return search.best;
     }
-    let mut search: Search<M, ArrayTour> = Search::with_lists(w, neigh, first, initial);
+    let initial = starts.into_iter().next().unwrap_or_default();
+    let mut search: Search<M, T> = Search::with_lists(w, neigh, first, initial);
     search.run(settings, stop);
     search.best
 }

@@ -1,4 +1,4 @@
-//! Straight-line distances computed on demand, and the nearest points of every point from a
+//! Straight-line distances computed on demand, and the candidate lists of points from a
 //! bucket grid: ordering thousands of points needs neither an n x n matrix nor n^2 work.
 
 use super::sparse::Metric;
@@ -33,46 +33,45 @@ impl Metric for PointMetric<'_> {
 /// Points per bucket of the grid, on average.
 const PER_BUCKET: f64 = 2.0;
 
-/// The `k` nearest other points of every point (all of them if fewer), nearest first, ties to
-/// the lower index: `n * k` entries, point by point. Each search visits rings of buckets
-/// around its point until the ring is farther than the k-th point found.
-pub(super) fn nearest_points(points: &[Point], k: usize) -> Vec<usize> {
+/// Points with their distance from a point, nearest first.
+type Ranked = Vec<(f64, usize)>;
+
+/// Candidate lists of points: the `k` nearest points of each point, and the nearest
+/// `per_quadrant` in each quadrant around it however far (LKH's quadrant candidates) where
+/// those are not among the nearest; nearest first, ties to the lower index, as `(lists,
+/// first)` (the list of point i is `lists[first[i]..first[i + 1]]`). Goals in rooms or
+/// clusters so keep candidates in the neighbouring clusters, which lists of nearest points
+/// lose, and without those edges no move can mend how a tour links the clusters (measured on
+/// 1000 points in 15 clusters: 2.9% above LKH-3 with nearest points alone, 0.3% with these,
+/// in one second). On uniform points few lists grow.
+pub(super) fn quadrant_points(points: &[Point], k: usize, per_quadrant: usize) -> (Vec<usize>, Vec<usize>) {
     let n = points.len();
     let k = k.min(n.saturating_sub(1));
     if k == 0 {
-        return Vec::new();
+        return (Vec::new(), vec![0; n + 1]);
     }
     let grid = BucketGrid::new(points);
-    let mut lists = Vec::with_capacity(n * k);
-    let mut found: Vec<(f64, usize)> = Vec::new();
-    for (i, &p) in points.iter().enumerate() {
-        found.clear();
-        let (cx, cy) = grid.bucket_of(p);
-        let mut ring = 0usize;
-        loop {
-            grid.for_ring(cx, cy, ring, |j| {
-                if j != i {
-                    found.push((p.distance(points[j]), j));
-                }
-            });
-            // Every point beyond this ring is at least `ring * size` away.
-            let reach = ring as f64 * grid.size;
-            if found.len() >= k {
-                found.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                found.truncate(k);
-                if found[k - 1].0 < reach {
-                    break;
-                }
+    let (mut lists, mut first) = (Vec::with_capacity(n * k), Vec::with_capacity(n + 1));
+    first.push(0);
+    let (mut near, mut quads): (Ranked, [Ranked; 4]) = Default::default();
+    for i in 0..n {
+        grid.search(points, i, k, per_quadrant, &mut near, &mut quads);
+        let mut chosen = near.clone();
+        for &c in quads.iter().flatten() {
+            if !chosen.contains(&c) {
+                chosen.push(c);
             }
-            if ring > grid.cols.max(grid.rows) {
-                break;
-            }
-            ring += 1;
         }
-        found.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-        lists.extend(found.iter().take(k).map(|&(_, j)| j));
+        chosen.sort_unstable_by(by_distance);
+        lists.extend(chosen.iter().map(|&(_, j)| j));
+        first.push(lists.len());
     }
-    lists
+    (lists, first)
+}
+
+/// Nearer first, ties to the lower index.
+fn by_distance(a: &(f64, usize), b: &(f64, usize)) -> std::cmp::Ordering {
+    a.0.total_cmp(&b.0).then(a.1.cmp(&b.1))
 }
 
 /// Points sorted into square buckets.
@@ -125,6 +124,47 @@ impl BucketGrid {
         cy * self.cols + cx
     }
 
+    /// The `k` nearest other points of point `i` into `near` and the nearest `per_quadrant` in
+    /// each quadrant around it into `quads`: rings of buckets around it until every list is
+    /// full and nearer than anything beyond the ring (or the rings have covered the grid;
+    /// quadrants without points stay short).
+    fn search(
+        &self,
+        points: &[Point],
+        i: usize,
+        k: usize,
+        per_quadrant: usize,
+        near: &mut Ranked,
+        quads: &mut [Ranked; 4],
+    ) {
+        let p = points[i];
+        near.clear();
+        quads.iter_mut().for_each(Vec::clear);
+        let (cx, cy) = self.bucket_of(p);
+        for ring in 0.. {
+            self.for_ring(cx, cy, ring, |j| {
+                if j != i {
+                    let d = p.distance(points[j]);
+                    near.push((d, j));
+                    let (dx, dy) = (points[j].x - p.x, points[j].y - p.y);
+                    quads[usize::from(dx < 0.0) * 2 + usize::from(dy < 0.0)].push((d, j));
+                }
+            });
+            near.sort_unstable_by(by_distance);
+            near.truncate(k);
+            for q in quads.iter_mut() {
+                q.sort_unstable_by(by_distance);
+                q.truncate(per_quadrant);
+            }
+            // every point beyond this ring is at least `ring * size` away
+            let reach = ring as f64 * self.size;
+            let settled = |l: &Ranked, m: usize| m == 0 || (l.len() == m && l[m - 1].0 < reach);
+            if (settled(near, k) && quads.iter().all(|q| settled(q, per_quadrant))) || ring > self.cols.max(self.rows) {
+                break;
+            }
+        }
+    }
+
     /// Calls `visit` on every point of the buckets at Chebyshev distance `ring` from (cx, cy).
     fn for_ring(&self, cx: usize, cy: usize, ring: usize, mut visit: impl FnMut(usize)) {
         let (cx, cy, r) = (cx as isize, cy as isize, ring as isize);
@@ -170,13 +210,30 @@ mod tests {
                 })
                 .collect();
             points.rotate_left(n / 2);
-            let lists = nearest_points(&points, k);
             let kk = k.min(n - 1);
             let mut scratch = Vec::new();
+            let (lists, first) = quadrant_points(&points, k, 0);
+            let (extended, extended_first) = quadrant_points(&points, k, 1);
             for i in 0..n {
                 let row: Vec<f64> = points.iter().map(|&q| points[i].distance(q)).collect();
-                let expected = nearest(&row, (0..n).filter(|&j| j != i), kk, &mut scratch);
-                assert_eq!(&lists[i * kk..(i + 1) * kk], expected, "n = {n}, point {i}");
+                let expected = nearest(&row, (0..n).filter(|&j| j != i), kk, &mut scratch).to_vec();
+                assert_eq!(&lists[first[i]..first[i + 1]], expected, "n = {n}, point {i}");
+                // nearest first: the nearest points, then the quadrants' nearest beyond them
+                let quadrant = |j: usize| {
+                    let (dx, dy) = (points[j].x - points[i].x, points[j].y - points[i].y);
+                    usize::from(dx < 0.0) * 2 + usize::from(dy < 0.0)
+                };
+                let mut want = expected.clone();
+                for q in 0..4 {
+                    let inside = (0..n).filter(|&j| j != i && quadrant(j) == q);
+                    if let Some(&j) = nearest(&row, inside, 1, &mut scratch).first() {
+                        if !want.contains(&j) {
+                            want.push(j);
+                        }
+                    }
+                }
+                want.sort_by(|&a, &b| row[a].total_cmp(&row[b]).then(a.cmp(&b)));
+                assert_eq!(&extended[extended_first[i]..extended_first[i + 1]], want, "n = {n}, point {i}");
             }
         }
     }

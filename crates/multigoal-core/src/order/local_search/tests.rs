@@ -289,3 +289,40 @@ fn a_stopped_run_returns_a_valid_tour() {
     let nn = nearest_neighbour(n, |a, b| d.get(a, b));
     assert!(tour_length(&tour, |a, b| d.get(a, b)) <= tour_length(&nn, |a, b| d.get(a, b)) + 1e-9);
 }
+
+#[test]
+fn candidate_lists_of_clustered_points_hold_their_spanning_tree() {
+    // Regression: lists of the nearest points alone stay inside each cluster; the edges of a
+    // minimum spanning tree between clusters (where short tours cross) must be candidates.
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let centres: Vec<(f64, f64)> =
+        (0..15).map(|_| (rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0))).collect();
+    let points: Vec<Point> = (0..600)
+        .map(|i| {
+            let (cx, cy) = centres[i % 15];
+            Point { x: cx + rng.random_range(-25.0..25.0), y: cy + rng.random_range(-25.0..25.0) }
+        })
+        .collect();
+    let n = points.len();
+    let (lists, first) = points::quadrant_points(&points, 10, PER_QUADRANT);
+    let listed =
+        |a: usize, b: usize| lists[first[a]..first[a + 1]].contains(&b) || lists[first[b]..first[b + 1]].contains(&a);
+    // Prim's tree
+    let (mut inside, mut best, mut from) = (vec![false; n], vec![f64::INFINITY; n], vec![0; n]);
+    best[0] = 0.0;
+    let mut missing = 0;
+    for _ in 0..n {
+        let u = (0..n).filter(|&v| !inside[v]).min_by(|&a, &b| best[a].total_cmp(&best[b])).unwrap();
+        inside[u] = true;
+        if u != 0 && !listed(u, from[u]) {
+            missing += 1;
+        }
+        for v in 0..n {
+            let d = points[u].distance(points[v]);
+            if !inside[v] && d < best[v] {
+                (best[v], from[v]) = (d, u);
+            }
+        }
+    }
+    assert_eq!(missing, 0);
+}
