@@ -101,14 +101,14 @@ pub struct LocalSearchSettings {
 }
 
 impl Default for LocalSearchSettings {
-    /// One second at most, and 3000 kicks without improvement or 20 per goal, whichever is
+    /// One second at most, and 1000 kicks without improvement or 10 per goal, whichever is
     /// more: enough to settle instances of a few hundred goals (see the TSPLIB measurement in
     /// the tests), while thousands of goals use the whole budget.
     fn default() -> Self {
         Self {
             time_limit_ms: 1000.0,
-            max_stall_kicks: 3_000,
-            stall_kicks_per_goal: 20,
+            max_stall_kicks: 1_000,
+            stall_kicks_per_goal: 10,
             max_kicks: None,
             neighbours: 10,
             seed: 0,

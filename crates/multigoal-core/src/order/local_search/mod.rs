@@ -84,6 +84,10 @@ const RELATIVE_EPS: f64 = 1e-12;
 /// in the same time than 10, 25 or 50, and than 400 or more).
 const MAX_KICK_SEGMENT: usize = 150;
 
+/// A kick's segments are also at most this fraction (1 / share) of the goals: on a few hundred
+/// goals longer ones disturb the whole tour, and each kick then costs a full local search.
+const KICK_SEGMENT_SHARE: usize = 6;
+
 /// A short closed tour over the goals of `d`, starting at goal 0; never longer than the
 /// nearest-neighbour tour. `stop`, with `settings.time_limit_ms` on top, ends the kicks (and
 /// the local search) early; the best tour found so far is returned.
@@ -188,8 +192,12 @@ fn search_from_construction<M: Metric>(
     }
 }
 
-/// Share of the time left (and of `max_kicks`) each start gets before the search keeps only
-/// the better one.
+/// Kicks per goal each start gets before the search keeps only the better one: a count, not a
+/// share of the time, so that a larger budget continues the same search (and can only end
+/// shorter), unless the trial needs more than [`TRIAL_SHARE`] of the time.
+const TRIAL_KICKS_PER_GOAL: f64 = 0.5;
+
+/// Share of the time left a start's trial may take at most.
 const TRIAL_SHARE: f64 = 0.15;
 
 /// The search from each start for its trial share, then on from the best start's tour.
@@ -202,9 +210,10 @@ fn run_from_starts<M: Metric, T: CyclicTour>(
     stop: &Termination,
 ) -> Vec<usize> {
     if starts.len() > 1 {
-        let trial_kicks = settings.max_kicks.map(|m| (m as f64 * TRIAL_SHARE) as usize);
-        let trial = LocalSearchSettings { max_kicks: trial_kicks, ..*settings };
-        let kicks_used = trial_kicks.unwrap_or(0) * starts.len();
+        let per_goal = (TRIAL_KICKS_PER_GOAL * w.size() as f64) as usize;
+        let trial_kicks = settings.max_kicks.map_or(per_goal, |m| per_goal.min((m as f64 * TRIAL_SHARE) as usize));
+        let trial = LocalSearchSettings { max_kicks: Some(trial_kicks), ..*settings };
+        let kicks_used = trial_kicks * starts.len();
         let mut best: Option<(f64, Vec<usize>)> = None;
         for start in starts {
             let mut search: Search<&M, T> = Search::with_lists(&w, neigh.clone(), first.clone(), start);

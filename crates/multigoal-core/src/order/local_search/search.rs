@@ -8,7 +8,7 @@ use rand_chacha::ChaCha8Rng;
 
 use super::cyclic::CyclicTour;
 use super::sparse::Metric;
-use super::{KICKS_PER_POLL, MAX_KICK_SEGMENT, RELATIVE_EPS};
+use super::{KICKS_PER_POLL, KICK_SEGMENT_SHARE, MAX_KICK_SEGMENT, RELATIVE_EPS};
 use crate::order::tour_length;
 use crate::settings::LocalSearchSettings;
 use crate::termination::{Termination, POLL_EVERY};
@@ -199,7 +199,7 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
     /// gave longer tours in the same time.
     pub(super) fn kick(&mut self, rng: &mut ChaCha8Rng) -> f64 {
         let n = self.tour.len();
-        let max_len = MAX_KICK_SEGMENT.min((n - 2) / 2).max(1);
+        let max_len = MAX_KICK_SEGMENT.min(n / KICK_SEGMENT_SHARE).max(1);
         let (l1, l2) = (rng.random_range(1..=max_len), rng.random_range(1..=max_len));
         let a = rng.random_range(0..n);
         let walk = |mut g: usize, steps: usize| {

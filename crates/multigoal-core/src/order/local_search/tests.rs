@@ -219,18 +219,19 @@ fn moves_and_kicks_keep_the_two_level_tour_consistent() {
 
 #[test]
 fn more_kicks_never_give_a_longer_tour() {
-    // The run with more kicks continues the one with fewer (same seed), and its best tour is
-    // never longer; on 1500 points the extra kicks shorten it.
+    // The run with more kicks continues the one with fewer (same seed, one start below
+    // TWO_STARTS_FROM), and its best tour is never longer; on 450 points the extra kicks
+    // shorten it.
     let mut rng = ChaCha8Rng::seed_from_u64(14);
-    let points: Vec<Point> = random_points(1500, &mut rng).into_iter().map(|(x, y)| Point { x, y }).collect();
-    let lengths: Vec<f64> = [0, 100, 3000]
+    let points: Vec<Point> = random_points(450, &mut rng).into_iter().map(|(x, y)| Point { x, y }).collect();
+    let lengths: Vec<f64> = [0, 30, 100, 3000]
         .iter()
         .map(|&kicks| {
             let tour = improve_tour_points(&points, &settings(kicks, 3), &Termination::never()).unwrap();
             tour_length(&tour, |a, b| points[a].distance(points[b]))
         })
         .collect();
-    assert!(lengths[1] <= lengths[0] && lengths[2] < lengths[1], "{lengths:?}");
+    assert!(lengths.windows(2).all(|w| w[1] <= w[0]) && lengths[3] < lengths[1], "{lengths:?}");
 }
 
 #[test]
