@@ -86,10 +86,10 @@ pub struct LocalSearchSettings {
     pub time_limit_ms: f64,
     /// Stop after this many kicks in a row that do not shorten the tour, or after
     /// `stall_kicks_per_goal` times the number of goals where that is more (see
-    /// [`LocalSearchSettings::stall_limit`]).
+    /// [`LocalSearchSettings::stall_limit`]); from 500 goals the search restarts from a
+    /// perturbed tour instead, until `max_kicks` or the time limit.
     pub max_stall_kicks: usize,
-    /// Kicks in a row without improvement allowed per goal: large instances keep improving
-    /// for as long as the time limit lets them, small ones stop once they have settled.
+    /// Kicks in a row without improvement allowed per goal.
     pub stall_kicks_per_goal: usize,
     /// Stop after this many kicks in all; set it (with a generous time limit) for results
     /// that do not depend on the speed of the machine.

@@ -18,10 +18,11 @@
 //!    of improving 2-opt moves undoes) on a stretch of the tour, local search from the six
 //!    goals it touched, and the result is kept when it is not longer, else undone from the
 //!    journal of its reversals. The run stops after [`LocalSearchSettings::stall_limit`] kicks
-//!    in a row without improvement (which grows with the number of goals, so that a larger
-//!    budget keeps buying shorter tours on large instances while small ones end as soon as
-//!    they settle), after `max_kicks` kicks, or when the [`Termination`] (with the time limit
-//!    of the settings on top) says to stop.
+//!    in a row without improvement, except from 500 goals, where a stalled search restarts
+//!    from a perturbed tour and goes on (so that a larger budget keeps buying shorter tours on
+//!    large instances while small ones end as soon as they settle); it also stops after
+//!    `max_kicks` kicks, or when the [`Termination`] (with the time limit of the settings on
+//!    top) says to stop.
 //!
 //! The tour is an array with a position index (`array_tour.rs`), or from [`TWO_LEVEL_FROM`]
 //! goals a two-level doubly-linked list whose reversals cost O(sqrt n) (`two_level.rs`). Wall

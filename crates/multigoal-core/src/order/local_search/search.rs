@@ -36,6 +36,8 @@ pub(super) struct Search<M: Metric, T: CyclicTour> {
     pops: usize,
     /// The [`Termination`] said to stop: the local search left the queue.
     halted: bool,
+    /// Kicks before the first restart, if there was one.
+    pub(super) first_restart: Option<usize>,
 }
 
 impl<M: Metric, T: CyclicTour> Search<M, T> {
@@ -68,6 +70,7 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
             journal: Vec::new(),
             pops: 0,
             halted: false,
+            first_restart: None,
         }
     }
 
@@ -145,10 +148,23 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
         self.save_best();
         let tol = RELATIVE_EPS * current.max(f64::MIN_POSITIVE);
         let stall_limit = settings.stall_limit(self.n);
+        // Stalled, a large instance restarts rather than stops (see `RESTART_FROM`): its time
+        // limit (always finite) or `max_kicks` ends it.
+        let restarts = self.n >= RESTART_FROM;
         let (mut kicks, mut stall) = (0usize, 0usize);
-        while stall < stall_limit && settings.max_kicks.is_none_or(|m| kicks < m) {
+        while settings.max_kicks.is_none_or(|m| kicks < m) {
             if self.halted || (kicks % KICKS_PER_POLL == 0 && stop.stopped()) {
                 break;
+            }
+            if stall >= stall_limit {
+                if !restarts {
+                    break;
+                }
+                self.first_restart = self.first_restart.or(Some(kicks));
+                kicks += self.perturb(&mut rng, stop);
+                current = self.length();
+                stall = 0;
+                continue;
             }
             kicks += 1;
             let delta = self.kick(&mut rng) - self.local_search(stop);
@@ -167,6 +183,18 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
             }
             stall += 1;
         }
+    }
+
+    /// A restart: kicks, each with its local search, kept whatever they cost, so that the walk
+    /// leaves the basin it settled in (the best tour stays saved); returns how many.
+    fn perturb(&mut self, rng: &mut ChaCha8Rng, stop: &Termination) -> usize {
+        let count = (self.n / PERTURB_SHARE).max(1);
+        for _ in 0..count {
+            self.kick(rng);
+            self.local_search(stop);
+        }
+        self.journal.clear();
+        count
     }
 
     /// Applies improving moves from the queued goals until none is left or `stop` says to
@@ -237,3 +265,11 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
         delta
     }
 }
+
+/// Smallest instance that restarts when stalled; smaller ones have settled, usually at the
+/// optimum, and return.
+const RESTART_FROM: usize = 500;
+
+/// A restart is one kick per this many goals (measured at 1000-2000 points with 5 s: one per
+/// 100 goals gave shorter tours than one per 20 or per 300).
+const PERTURB_SHARE: usize = 100;

@@ -235,6 +235,32 @@ fn more_kicks_never_give_a_longer_tour() {
 }
 
 #[test]
+fn a_stalled_large_search_restarts_until_its_budget() {
+    // A search over 500 goals or more that stalls restarts from a perturbed tour and goes on
+    // until its budget (here kicks): the same walk up to the first restart, and shorter after.
+    let mut rng = ChaCha8Rng::seed_from_u64(18);
+    let n = 600;
+    let dm = DistanceMatrix::new(euclidean(&random_points(n, &mut rng)), n).unwrap();
+    let run = |max_kicks: usize| {
+        let s = LocalSearchSettings {
+            max_stall_kicks: 40,
+            stall_kicks_per_goal: 0,
+            max_kicks: Some(max_kicks),
+            time_limit_ms: 60_000.0,
+            ..LocalSearchSettings::default()
+        };
+        let mut search: Search<_, ArrayTour> = Search::new(&dm, dm.neighbour_lists(10), 10, (0..n).collect());
+        search.run(&s, &Termination::never());
+        (tour_length(&search.best, |a, b| dm.get(a, b)), search.first_restart)
+    };
+    let (restarted, first) = run(3000);
+    let first = first.expect("no restart in 3000 kicks with a stall limit of 40");
+    let (before, none) = run(first);
+    assert_eq!(none, None);
+    assert!(restarted < before, "{restarted} after restarts against {before} at the first");
+}
+
+#[test]
 fn the_two_level_tour_gives_a_search_of_the_same_quality() {
     let mut rng = ChaCha8Rng::seed_from_u64(15);
     let n = 400;
