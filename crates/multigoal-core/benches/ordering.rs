@@ -44,24 +44,9 @@ fn length(tour: &[usize], d: &DistanceMatrix) -> f64 {
     tour_length(tour, |a, b| d.get(a, b))
 }
 
-/// The optimal closed-tour length from goal 0, by enumerating every order.
-fn brute_force(d: &DistanceMatrix) -> f64 {
-    fn permute(rest: &mut Vec<usize>, k: usize, d: &DistanceMatrix, best: &mut f64) {
-        if k == rest.len() {
-            *best = best.min(length(rest, d));
-            return;
-        }
-        for i in k..rest.len() {
-            rest.swap(k, i);
-            permute(rest, k + 1, d, best);
-            rest.swap(k, i);
-        }
-    }
-    let mut rest: Vec<usize> = (0..d.len()).collect();
-    let mut best = f64::INFINITY;
-    permute(&mut rest, 1, d, &mut best);
-    best
-}
+#[path = "common/brute_force.rs"]
+mod brute_force;
+use brute_force::brute_force;
 
 fn assert_tour(tour: &[usize], n: usize) {
     let mut sorted = tour.to_vec();

@@ -70,24 +70,9 @@ fn assert_permutation(tour: &[usize], n: usize) {
     assert_eq!(sorted, (0..n).collect::<Vec<_>>(), "not a permutation: {tour:?}");
 }
 
-/// The optimal closed-tour length from goal 0, by enumerating every order (small n).
-fn brute_force(d: &DistanceMatrix) -> f64 {
-    fn permute(rest: &mut Vec<usize>, k: usize, d: &DistanceMatrix, best: &mut f64) {
-        if k == rest.len() {
-            *best = best.min(tour_length(rest, |a, b| d.get(a, b)));
-            return;
-        }
-        for i in k..rest.len() {
-            rest.swap(k, i);
-            permute(rest, k + 1, d, best);
-            rest.swap(k, i);
-        }
-    }
-    let mut rest: Vec<usize> = (0..d.len()).collect();
-    let mut best = f64::INFINITY;
-    permute(&mut rest, 1, d, &mut best);
-    best
-}
+#[path = "common/brute_force.rs"]
+mod brute_force;
+use brute_force::brute_force;
 
 /// Mean milliseconds of `run` over `count` calls, the best of [`FIGURE_REPEATS`] rounds.
 fn mean_ms(count: usize, mut run: impl FnMut(usize)) -> f64 {

@@ -158,7 +158,11 @@ pub fn improve_tour_points(points: &[Point], settings: &LocalSearchSettings, sto
     let k = settings.neighbours.min(n - 1);
     let (neigh, first) = points::quadrant_points(points, k, PER_QUADRANT);
     // a second start, greedy over the nearest points alone: see `TWO_STARTS_FROM`
-    let nearest_lists = (n >= TWO_STARTS_FROM).then(|| points::quadrant_points(points, k, 0));
+    // (each list starts with the k nearest: the quadrants' extras are farther)
+    let nearest_lists = (n >= TWO_STARTS_FROM).then(|| {
+        let lists: Vec<usize> = (0..n).flat_map(|i| neigh[first[i]..first[i] + k].iter().copied()).collect();
+        (lists, (0..=n).map(|i| i * k).collect())
+    });
     let tour = search_from_construction(&w, neigh, first, nearest_lists, settings, &stop);
     Ok(orient(tour, &w))
 }
