@@ -7,18 +7,15 @@
 //! path from `t2` to `t4` closes the tour again with the edge (t4, t1), and `t4` is the next
 //! step's `t2`. A step must keep the gain positive (the removed edges outweigh the added ones
 //! before the closing edge), never removes an edge the move added, and the first levels try
-//! several candidates ([`BREADTH`]) with backtracking; one to three steps are the 2-opt and
+//! several candidates (`Search::breadth`) with backtracking; one to three steps are the 2-opt and
 //! the sequential 3-opt moves (a segment moved with reversal among them), deeper ones the
 //! rest of the sequence. Where no reversal step leads anywhere, Lin-Kernighan's alternate
 //! first step (`lk_alternate`) tries the sequential 3-opt move that moves a segment without
 //! reversing it, of any length, and goes on from there.
 
 use super::cyclic::CyclicTour;
-use super::search::Search;
+use super::search::{Search, WIDE};
 use super::sparse::Metric;
-
-/// Candidates tried at the first levels of a move; deeper levels take the best one alone.
-const BREADTH: [usize; 3] = [5, 3, 2];
 
 /// Steps of one move at most.
 const MAX_DEPTH: usize = 10;
@@ -52,12 +49,16 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
         let forward = self.tour.succ(t1) == t2;
         // Gain of the move so far before its closing edge (t2, t1).
         let open = self.dist(t1, t2) - delta;
-        let breadth = BREADTH.get(level).copied().unwrap_or(1);
-        let mut options = [(f64::NEG_INFINITY, 0, 0); 5];
+        // candidates tried at this level; deeper than the breadth lists, the best one alone
+        let breadth = self.breadth.get(level).copied().unwrap_or(1);
+        let mut options = [(f64::NEG_INFINITY, 0, 0); WIDE[0]];
         let after_t2 = self.tour.step(t2, forward);
         for (t3, d23) in self.candidates(t2) {
             let g1 = open - d23;
-            if g1 <= self.eps || t3 == t1 || t3 == after_t2 {
+            if g1 <= self.eps {
+                break;
+            }
+            if t3 == t1 || t3 == after_t2 {
                 continue;
             }
             let t4 = self.tour.step(t3, !forward);
@@ -106,7 +107,10 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
         let after_t2 = self.tour.step(t2, forward);
         for (t3, d23) in self.candidates(t2) {
             let g1 = d12 - d23;
-            if g1 <= self.eps || t3 == t1 || t3 == after_t2 {
+            if g1 <= self.eps {
+                break;
+            }
+            if t3 == t1 || t3 == after_t2 {
                 continue;
             }
             let t4 = self.tour.step(t3, forward);
@@ -116,9 +120,12 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
             let g2 = g1 + self.dist(t3, t4);
             for (t5, d45) in self.candidates(t4) {
                 let g3 = g2 - d45;
+                if g3 <= self.eps {
+                    break;
+                }
                 // t5 and t6 after it both in the cycle t2..t3
                 let inside = if forward { self.tour.between(t2, t5, t3) } else { self.tour.between(t3, t5, t2) };
-                if g3 <= self.eps || !inside || t5 == t3 {
+                if !inside || t5 == t3 {
                     continue;
                 }
                 let t6 = self.tour.step(t5, forward);

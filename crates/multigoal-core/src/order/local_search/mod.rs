@@ -13,7 +13,8 @@
 //!    2-opt reversals with Lin-Kernighan's alternate first step, see `lk.rs`) and Or-opt moves
 //!    (a segment of 1 to 3 goals moved elsewhere, in either orientation), tried towards the
 //!    candidates only, with a queue of "dirty" goals (don't-look bits) that keeps the work
-//!    near the last change.
+//!    near the last change. The moves start narrow (few candidates tried at their first
+//!    levels, so that many kicks fit in a short budget) and widen once the search stalls.
 //! 4. Iterated local search: a random segment-swap kick (the double bridge, which no sequence
 //!    of improving 2-opt moves undoes) on a stretch of the tour, local search from the six
 //!    goals it touched, and the result is kept when it is not longer, else undone from the

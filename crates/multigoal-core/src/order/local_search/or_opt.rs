@@ -44,7 +44,10 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
                 let ends: &[(usize, usize)] = if len == 1 { &[(s1, s1)] } else { &[(s1, s2), (s2, s1)] };
                 for &(e, o) in ends {
                     for (c, d_ce) in self.candidates(e) {
-                        if d_ce >= removed || inside(c) {
+                        if d_ce >= removed {
+                            break;
+                        }
+                        if inside(c) {
                             continue;
                         }
                         for y in [t.succ(c), t.pred(c)] {

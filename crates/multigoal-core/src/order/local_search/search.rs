@@ -38,6 +38,9 @@ pub(super) struct Search<M: Metric, T: CyclicTour> {
     halted: bool,
     /// Kicks before the first restart, if there was one.
     pub(super) first_restart: Option<usize>,
+    /// Candidates the first levels of a Lin-Kernighan move try: [`NARROW`] until the search
+    /// stalls, then [`WIDE`].
+    pub(super) breadth: &'static [usize],
 }
 
 impl<M: Metric, T: CyclicTour> Search<M, T> {
@@ -48,14 +51,24 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
         Self::with_lists(w, neigh, first, initial)
     }
 
-    pub(super) fn with_lists(w: M, neigh: Vec<usize>, first: Vec<usize>, initial: Vec<usize>) -> Self {
+    /// A search over the candidate lists `neigh[first[g]..first[g + 1]]`, each sorted here
+    /// nearest first: a move stops reading a list at the first candidate too far to gain.
+    pub(super) fn with_lists(w: M, mut neigh: Vec<usize>, first: Vec<usize>, initial: Vec<usize>) -> Self {
         let n = w.size();
         debug_assert_eq!(initial.len(), n);
         let eps = (RELATIVE_EPS * tour_length(&initial, |a, b| w.dist(a, b)) / n as f64).max(f64::MIN_POSITIVE);
-        let cand_dist = (0..n)
-            .flat_map(|g| (first[g]..first[g + 1]).map(move |k| (g, k)))
-            .map(|(g, k)| w.dist(g, neigh[k]))
-            .collect();
+        let mut cand_dist = Vec::with_capacity(neigh.len());
+        let mut list: Vec<(f64, usize)> = Vec::new();
+        for g in 0..n {
+            let range = first[g]..first[g + 1];
+            list.clear();
+            list.extend(neigh[range.clone()].iter().map(|&c| (w.dist(g, c), c)));
+            list.sort_unstable_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            for (slot, &(d, c)) in neigh[range].iter_mut().zip(&list) {
+                *slot = c;
+                cand_dist.push(d);
+            }
+        }
         Self {
             w,
             n,
@@ -71,6 +84,7 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
             pops: 0,
             halted: false,
             first_restart: None,
+            breadth: &NARROW,
         }
     }
 
@@ -79,7 +93,7 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
         self.w.dist(a, b)
     }
 
-    /// The candidates of `g` with their distances from `g`.
+    /// The candidates of `g` with their distances from `g`, nearest first.
     pub(super) fn candidates(&self, g: usize) -> impl Iterator<Item = (usize, f64)> + '_ {
         let range = self.first[g]..self.first[g + 1];
         self.neigh[range.clone()].iter().copied().zip(self.cand_dist[range].iter().copied())
@@ -151,10 +165,22 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
         // Stalled, a large instance restarts rather than stops (see `RESTART_FROM`): its time
         // limit (always finite) or `max_kicks` ends it.
         let restarts = self.n >= RESTART_FROM;
+        let widen_after = ((WIDEN_AFTER_PER_GOAL * self.n as f64) as usize).min(MAX_WIDEN_AFTER);
         let (mut kicks, mut stall) = (0usize, 0usize);
         while settings.max_kicks.is_none_or(|m| kicks < m) {
             if self.halted || (kicks % KICKS_PER_POLL == 0 && stop.stopped()) {
                 break;
+            }
+            if stall >= widen_after && self.breadth == NARROW {
+                // stalled with the narrow moves: the wide ones from every goal, then on
+                self.breadth = &WIDE;
+                current -= self.search_everywhere(stop);
+                if current < best - tol {
+                    best = current;
+                    self.save_best();
+                }
+                stall = 0;
+                continue;
             }
             if stall >= stall_limit {
                 if !restarts {
@@ -183,6 +209,16 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
             }
             stall += 1;
         }
+    }
+
+    /// Local search from every goal, kept; returns the gain.
+    fn search_everywhere(&mut self, stop: &Termination) -> f64 {
+        for g in 0..self.n {
+            self.push(g);
+        }
+        let gain = self.local_search(stop);
+        self.journal.clear();
+        gain
     }
 
     /// A restart: kicks, each with its local search, kept whatever they cost, so that the walk
@@ -273,3 +309,21 @@ const RESTART_FROM: usize = 500;
 /// A restart is one kick per this many goals (measured at 1000-2000 points with 5 s: one per
 /// 100 goals gave shorter tours than one per 20 or per 300).
 const PERTURB_SHARE: usize = 100;
+
+/// Breadth of the Lin-Kernighan moves (candidates tried at their first levels) until the search
+/// stalls: narrow moves are cheap, so more kicks fit in a short budget. Measured on 10 sets of
+/// 1000 random points with 1 s: 0.07% above LKH-3 against 0.14% with [`WIDE`] from the start.
+pub(super) const NARROW: [usize; 2] = [3, 2];
+
+/// Breadth once the search has stalled: slower moves that find what the narrow ones miss
+/// (1000 points with 3 s: 0.055% above LKH-3, against 0.065% narrow throughout).
+pub(super) const WIDE: [usize; 3] = [5, 3, 2];
+
+/// Kicks in a row without improvement, per goal, after which the moves widen (see
+/// [`MAX_WIDEN_AFTER`]).
+const WIDEN_AFTER_PER_GOAL: f64 = 0.3;
+
+/// At most this many kicks in a row without improvement before the moves widen: at 2000 and
+/// 5000 points with 5-10 s, widening after 300 kicks did as well as wide moves throughout
+/// (within the spread of the runs), and better than after 0.3 per goal at 5000.
+const MAX_WIDEN_AFTER: usize = 300;

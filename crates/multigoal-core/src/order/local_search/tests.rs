@@ -5,6 +5,7 @@ use crate::error::PlanError;
 use cyclic::CyclicTour;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
+use search::{NARROW, WIDE};
 
 /// [`improve_tour`] on a raw matrix, checked as [`crate::order::order_matrix`] does.
 fn ls(d: &[f64], n: usize, s: &LocalSearchSettings) -> Result<Vec<usize>> {
@@ -352,4 +353,47 @@ fn candidate_lists_of_clustered_points_hold_their_spanning_tree() {
         }
     }
     assert_eq!(missing, 0);
+}
+
+#[test]
+fn candidate_lists_are_sorted_nearest_first() {
+    // Moves stop reading a list at the first candidate too far to gain: only sound if the
+    // search sorts every list, whatever order it was given in.
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let n = 50;
+    let dm = DistanceMatrix::new(euclidean(&random_points(n, &mut rng)), n).unwrap();
+    let mut neigh = dm.neighbour_lists(8);
+    for list in neigh.chunks_mut(8) {
+        list.reverse();
+    }
+    let search: Search<_, ArrayTour> = Search::new(&dm, neigh, 8, (0..n).collect());
+    for g in 0..n {
+        let listed: Vec<(usize, f64)> = search.candidates(g).collect();
+        assert_eq!(listed.len(), 8);
+        for w in listed.windows(2) {
+            assert!(w[0].1 <= w[1].1, "goal {g}: {listed:?}");
+        }
+        for &(c, d) in &listed {
+            assert_eq!(d, dm.get(g, c));
+        }
+    }
+}
+
+#[test]
+fn a_stalled_search_widens_its_moves_and_ends_at_their_local_optimum() {
+    let mut rng = ChaCha8Rng::seed_from_u64(22);
+    let n = 300;
+    let dm = DistanceMatrix::new(euclidean(&random_points(n, &mut rng)), n).unwrap();
+    let mut search: Search<_, ArrayTour> = Search::new(&dm, dm.neighbour_lists(10), 10, (0..n).collect());
+    assert_eq!(search.breadth, NARROW);
+    search.run(&settings(2000, 3), &Termination::never());
+    assert_eq!(search.breadth, WIDE, "2000 kicks on 300 goals never stalled for 90");
+    // the walk's tour is a local optimum of the wide moves (made so when they widened, kept so
+    // by every kick's local search since): a search from every goal gains nothing
+    let before = search.length();
+    for g in 0..n {
+        search.push(g);
+    }
+    let gain = search.local_search(&Termination::never());
+    assert!(gain <= 1e-9 * before, "gain {gain} from the walk's tour");
 }
