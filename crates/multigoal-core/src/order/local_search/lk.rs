@@ -81,12 +81,17 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
             if value == f64::NEG_INFINITY {
                 break;
             }
-            self.flip(t1, t2, t4, t3);
             let closed = delta + self.dist(t2, t3) + self.dist(t1, t4) - self.dist(t1, t2) - self.dist(t3, t4);
             if closed < target {
+                self.flip(t1, t2, t4, t3);
                 // Shorter: look for a longer prefix that is shorter still.
                 return self.lk_deeper(t1, t4, level, closed, closed - self.eps, mark).or(Some(closed));
             }
+            if !self.can_go_deeper(t1, t4, level, closed) {
+                // the next level would find nothing: spare the reversal and its undoing
+                continue;
+            }
+            self.flip(t1, t2, t4, t3);
             if let Some(found) = self.lk_deeper(t1, t4, level, closed, target, mark) {
                 return Some(found);
             }
@@ -144,6 +149,9 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
             - self.dist(t1, t2)
             - self.dist(t3, t4)
             - self.dist(t5, t6);
+        if delta >= -self.eps && !self.can_go_deeper(t1, t6, 0, delta) {
+            return None;
+        }
         if forward {
             self.segment_swap(t1, t5, t3);
         } else {
@@ -157,6 +165,14 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
         }
         self.undo_to(here);
         None
+    }
+
+    /// Whether the level after `level`, from `t1` and `t2` with the tour `delta` longer, has
+    /// a candidate to try: the nearest candidate of `t2` leaves a positive gain (the lists are
+    /// sorted, so no other would).
+    fn can_go_deeper(&self, t1: usize, t2: usize, level: usize, delta: f64) -> bool {
+        let open = self.dist(t1, t2) - delta;
+        level + 1 < MAX_DEPTH && self.candidates(t2).next().is_some_and(|(_, d23)| open - d23 > self.eps)
     }
 
     fn lk_deeper(&mut self, t1: usize, t2: usize, level: usize, delta: f64, target: f64, mark: usize) -> Option<f64> {
