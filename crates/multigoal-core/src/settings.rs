@@ -84,13 +84,18 @@ impl GaSettings {
 pub struct LocalSearchSettings {
     /// Wall-time budget in milliseconds (a safety cap when `max_kicks` is set).
     pub time_limit_ms: f64,
-    /// Stop after this many kicks in a row that do not shorten the tour, or after
+    /// After this many kicks in a row that do not shorten the tour, or after
     /// `stall_kicks_per_goal` times the number of goals where that is more (see
-    /// [`LocalSearchSettings::stall_limit`]); from 500 goals the search restarts from a
-    /// perturbed tour instead, until `max_kicks` or the time limit.
+    /// [`LocalSearchSettings::stall_limit`]), the search restarts from a perturbed tour (at
+    /// most `idle_restarts` times in a row without gain below 500 goals, then it stops; from
+    /// 500 goals until `max_kicks` or the time limit).
     pub max_stall_kicks: usize,
     /// Kicks in a row without improvement allowed per goal.
     pub stall_kicks_per_goal: usize,
+    /// Below 500 goals: how many times a stalled search restarts from a perturbed tour in a
+    /// row without finding a shorter one before it stops (0: it stops at the first stall).
+    /// From 500 goals the search restarts until `max_kicks` or the time limit.
+    pub idle_restarts: usize,
     /// Stop after this many kicks in all; set it (with a generous time limit) for results
     /// that do not depend on the speed of the machine.
     pub max_kicks: Option<usize>,
@@ -109,6 +114,7 @@ impl Default for LocalSearchSettings {
             time_limit_ms: 1000.0,
             max_stall_kicks: 1_000,
             stall_kicks_per_goal: 10,
+            idle_restarts: 3,
             max_kicks: None,
             neighbours: 10,
             seed: 0,

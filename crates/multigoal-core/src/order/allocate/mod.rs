@@ -105,6 +105,7 @@ impl Default for AllocateSettings {
                 max_stall_kicks: 500,
                 // a route is reordered after every round: a light search, not an anytime one
                 stall_kicks_per_goal: 0,
+                idle_restarts: 0,
                 max_kicks: Some(5000),
                 ..LocalSearchSettings::default()
             },

@@ -18,10 +18,11 @@
 //! 4. Iterated local search: a random segment-swap kick (the double bridge, which no sequence
 //!    of improving 2-opt moves undoes) on a stretch of the tour, local search from the six
 //!    goals it touched, and the result is kept when it is not longer, else undone from the
-//!    journal of its reversals. The run stops after [`LocalSearchSettings::stall_limit`] kicks
-//!    in a row without improvement, except from 500 goals, where a stalled search restarts
-//!    from a perturbed tour and goes on (so that a larger budget keeps buying shorter tours on
-//!    large instances while small ones end as soon as they settle); it also stops after
+//!    journal of its reversals. After [`LocalSearchSettings::stall_limit`] kicks in a row
+//!    without improvement the search restarts from a perturbed tour (the best one kept): below
+//!    500 goals it stops after [`LocalSearchSettings::idle_restarts`] restarts in a row that
+//!    found nothing shorter, from 500 goals it goes on (so that a larger budget keeps buying
+//!    shorter tours on large instances while small ones end once settled); it also stops after
 //!    `max_kicks` kicks, or when the [`Termination`] (with the time limit of the settings on
 //!    top) says to stop.
 //!

@@ -166,7 +166,8 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
         // limit (always finite) or `max_kicks` ends it.
         let restarts = self.n >= RESTART_FROM;
         let widen_after = ((WIDEN_AFTER_PER_GOAL * self.n as f64) as usize).min(MAX_WIDEN_AFTER);
-        let (mut kicks, mut stall) = (0usize, 0usize);
+        // restarts since the best tour last got shorter
+        let (mut kicks, mut stall, mut idle_restarts) = (0usize, 0usize, 0usize);
         while settings.max_kicks.is_none_or(|m| kicks < m) {
             if self.halted || (kicks % KICKS_PER_POLL == 0 && stop.stopped()) {
                 break;
@@ -183,9 +184,10 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
                 continue;
             }
             if stall >= stall_limit {
-                if !restarts {
+                if !restarts && idle_restarts >= settings.idle_restarts {
                     break;
                 }
+                idle_restarts += 1;
                 self.first_restart = self.first_restart.or(Some(kicks));
                 kicks += self.perturb(&mut rng, stop);
                 current = self.length();
@@ -202,6 +204,7 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
                     best = current;
                     self.save_best();
                     stall = 0;
+                    idle_restarts = 0;
                     continue;
                 }
             } else {
@@ -224,7 +227,7 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
     /// A restart: kicks, each with its local search, kept whatever they cost, so that the walk
     /// leaves the basin it settled in (the best tour stays saved); returns how many.
     fn perturb(&mut self, rng: &mut ChaCha8Rng, stop: &Termination) -> usize {
-        let count = (self.n / PERTURB_SHARE).max(1);
+        let count = (self.n / PERTURB_SHARE).max(MIN_PERTURB_KICKS);
         for _ in 0..count {
             self.kick(rng);
             self.local_search(stop);
@@ -302,13 +305,18 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
     }
 }
 
-/// Smallest instance that restarts when stalled; smaller ones have settled, usually at the
-/// optimum, and return.
+/// Smallest instance that restarts when stalled until its budget; smaller ones restart at most
+/// [`LocalSearchSettings::idle_restarts`] times in a row without gain, then return (on 10 sets
+/// of 200 random points, 3 restarts took the mean gap to LKH-3 from 0.03-0.07% to 0.01-0.02%,
+/// at 0.6-0.9 s instead of 0.25 s).
 const RESTART_FROM: usize = 500;
 
 /// A restart is one kick per this many goals (measured at 1000-2000 points with 5 s: one per
 /// 100 goals gave shorter tours than one per 20 or per 300).
 const PERTURB_SHARE: usize = 100;
+
+/// Kicks of a restart at least (one per [`PERTURB_SHARE`] goals is one kick below 200 goals).
+const MIN_PERTURB_KICKS: usize = 2;
 
 /// Breadth of the Lin-Kernighan moves (candidates tried at their first levels) until the search
 /// stalls: narrow moves are cheap, so more kicks fit in a short budget. Measured on 10 sets of

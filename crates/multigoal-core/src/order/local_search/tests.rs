@@ -397,3 +397,34 @@ fn a_stalled_search_widens_its_moves_and_ends_at_their_local_optimum() {
     let gain = search.local_search(&Termination::never());
     assert!(gain <= 1e-9 * before, "gain {gain} from the walk's tour");
 }
+
+#[test]
+fn a_small_stalled_search_restarts_and_ends_no_longer() {
+    // Below 500 goals a stalled search restarts a few times before it stops: never longer (the
+    // best tour is kept), and shorter where the first stall was short of the optimum.
+    let mut shorter = 0;
+    for seed in 0..6 {
+        let mut rng = ChaCha8Rng::seed_from_u64(30 + seed);
+        let n = 120;
+        let dm = DistanceMatrix::new(euclidean(&random_points(n, &mut rng)), n).unwrap();
+        let run = |idle_restarts: usize| {
+            let s = LocalSearchSettings {
+                max_stall_kicks: 60,
+                stall_kicks_per_goal: 0,
+                idle_restarts,
+                time_limit_ms: 60_000.0,
+                seed,
+                ..LocalSearchSettings::default()
+            };
+            let mut search: Search<_, ArrayTour> = Search::new(&dm, dm.neighbour_lists(10), 10, (0..n).collect());
+            search.run(&s, &Termination::never());
+            (tour_length(&search.best, |a, b| dm.get(a, b)), search.first_restart)
+        };
+        let ((once, none), (restarted, first)) = (run(0), run(3));
+        assert_eq!(none, None, "seed {seed}: restarted with idle_restarts = 0");
+        assert!(first.is_some(), "seed {seed}: no restart");
+        assert!(restarted <= once + 1e-9, "seed {seed}: {restarted} after restarts against {once}");
+        shorter += usize::from(restarted < once - 1e-9);
+    }
+    assert!(shorter > 0, "restarts never found a shorter tour");
+}
