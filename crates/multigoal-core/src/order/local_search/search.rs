@@ -320,7 +320,8 @@ const MIN_PERTURB_KICKS: usize = 2;
 
 /// Breadth of the Lin-Kernighan moves (candidates tried at their first levels) until the search
 /// stalls: narrow moves are cheap, so more kicks fit in a short budget. Measured on 10 sets of
-/// 1000 random points with 1 s: 0.07% above LKH-3 against 0.14% with [`WIDE`] from the start.
+/// 1000 random points with 1 s and 3 seeds: 0.056% above LKH-3 on average, against 0.085% with
+/// [`WIDE`] from the start.
 pub(super) const NARROW: [usize; 2] = [3, 2];
 
 /// Breadth once the search has stalled: slower moves that find what the narrow ones miss
