@@ -67,6 +67,12 @@ def test_solve_tsp_refuses_bad_matrices():
                 np.array([[0, np.inf], [np.inf, 0]])]:
         with pytest.raises(multigoal.InvalidParameterError):
             multigoal.solve_tsp(bad)
+    # the core checks the values, naming the entry
+    with pytest.raises(multigoal.InvalidParameterError, match="from goal 0 to goal 1 is 1, back 2") as err:
+        multigoal.solve_tsp(np.array([[0.0, 1.0], [2.0, 0.0]]))
+    assert err.value.name == "distances"
+    with pytest.raises(multigoal.InvalidParameterError, match="from goal 1 to goal 0 is not finite"):
+        multigoal.solve_tsp(np.array([[0.0, 1.0], [np.nan, 0.0]]))
 
 
 def test_tsp_command(capsys):

@@ -2,7 +2,7 @@
 //! core, run under a time limit and Ctrl-C; plans become plain dicts with numpy paths.
 
 use multigoal_core::options::{Enhance, Order, Planner};
-use multigoal_core::order::{order_matrix as core_order_matrix, order_points};
+use multigoal_core::order::{order_points, order_symmetric_matrix};
 use multigoal_core::pipeline::fleet::plan_fleet_tours;
 use multigoal_core::pipeline::tour::plan_tour as core_plan_tour;
 use multigoal_core::problem::{FleetProblem, RobotGoals, Starts, TourProblem};
@@ -102,11 +102,11 @@ pub fn order_matrix(
 ) -> PyResult<Vec<usize>> {
     let view = distances.as_array();
     let n = view.nrows();
-    let d: Vec<f64> = view.iter().copied().collect();
+    let d: Vec<f64> = view.as_slice().map_or_else(|| view.iter().copied().collect(), <[f64]>::to_vec);
     let parsed = tour_settings(py, settings)?;
     run_stoppable(py, parsed.time_limit, move |stop| {
         parsed.validate()?;
-        core_order_matrix(&d, n, &parsed, stop)
+        order_symmetric_matrix(d, n, &parsed, stop)
     })
 }
 

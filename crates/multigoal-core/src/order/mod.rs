@@ -72,6 +72,35 @@ pub fn order_matrix(d: &[f64], n: usize, settings: &TourSettings, stop: &Termina
     }
 }
 
+/// [`order_matrix`] over a matrix it takes, which must also be symmetric (up to a relative
+/// 1e-9): checked once and not copied, where [`order_matrix`] copies its slice. The time
+/// budget of `best` (`settings.local_search.time_limit_ms`) counts from the call, so that the
+/// check of the n x n entries (0.2 s at 5000 goals) is part of it.
+///
+/// # Errors
+/// Invalid settings, more goals than `exact` accepts, or a matrix that is not n x n, finite,
+/// non-negative and symmetric (the message names the first offending entry).
+pub fn order_symmetric_matrix(
+    d: Vec<f64>,
+    n: usize,
+    settings: &TourSettings,
+    stop: &Termination,
+) -> Result<Vec<usize>> {
+    match settings.order {
+        Order::Best => {
+            let ls = LocalSearchSettings { seed: settings.seed, ..settings.local_search };
+            ls.validate()?;
+            let stop = stop.at_most_ms(ls.time_limit_ms);
+            improve_tour(&DistanceMatrix::with_starts(d, 0, n)?, &ls, &stop)
+        }
+        Order::Exact => {
+            check_limit(n, settings.exact_order_limit)?;
+            held_karp(&DistanceMatrix::with_starts(d, 0, n)?, settings.exact_order_limit, stop)
+        }
+        _ => order_matrix(DistanceMatrix::with_starts(d, 0, n)?.as_slice(), n, settings, stop),
+    }
+}
+
 /// The closed tour from point 0 over arbitrary points on straight-line distances.
 ///
 /// # Errors
@@ -128,5 +157,50 @@ pub(crate) mod testing {
         let mut best = f64::INFINITY;
         permute(&mut rest, 0, d, n, &mut best);
         best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::PlanError;
+
+    fn points_matrix(n: usize) -> Vec<f64> {
+        // a deterministic scatter: no two points coincide, no symmetry of the layout
+        let pts: Vec<Point> = (0..n).map(|i| Point::new((i * 37 % 101) as f64, (i * 53 % 89) as f64)).collect();
+        euclidean_matrix(&pts)
+    }
+
+    fn settings(order: Order) -> TourSettings {
+        let mut s = TourSettings { order, seed: 7, ..TourSettings::default() };
+        s.local_search.max_kicks = Some(200);
+        s
+    }
+
+    #[test]
+    fn the_owned_matrix_gives_every_order_the_tour_of_the_slice() {
+        let n = 12;
+        let d = points_matrix(n);
+        for &order in Order::ALL {
+            let s = settings(order);
+            let owned = order_symmetric_matrix(d.clone(), n, &s, &Termination::never()).unwrap();
+            assert_eq!(owned, order_matrix(&d, n, &s, &Termination::never()).unwrap(), "{order:?}");
+        }
+    }
+
+    #[test]
+    fn the_owned_matrix_must_be_symmetric_for_every_order() {
+        let n = 6;
+        let mut d = points_matrix(n);
+        d[4 * n + 2] += 1.0;
+        for &order in Order::ALL {
+            match order_symmetric_matrix(d.clone(), n, &settings(order), &Termination::never()) {
+                Err(PlanError::InvalidParameter { name, message }) => {
+                    assert_eq!(name, "distances");
+                    assert!(message.contains("from goal 2 to goal 4"), "{message}");
+                }
+                other => panic!("{order:?}: {other:?}"),
+            }
+        }
     }
 }

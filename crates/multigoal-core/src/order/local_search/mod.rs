@@ -125,7 +125,7 @@ pub fn improve_tour(d: &DistanceMatrix, settings: &LocalSearchSettings, stop: &T
     let raw = d.as_slice();
     // A symmetric matrix is its own mean (0.5 * (a + a) == a exactly): no second n x n copy,
     // which at 5000 goals is 200 MB and a good part of a one-second budget.
-    let symmetric = (0..n).all(|i| (i + 1..n).all(|j| raw[i * n + j] == raw[j * n + i]));
+    let symmetric = d.known_symmetric() || crate::order::matrix::first_asymmetry(raw, n, 0.0).is_none();
     let mean;
     let w: &DistanceMatrix = if symmetric {
         d
