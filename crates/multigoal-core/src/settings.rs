@@ -96,6 +96,12 @@ pub struct LocalSearchSettings {
     /// row without finding a shorter one before it stops (0: it stops at the first stall).
     /// From 500 goals the search restarts until `max_kicks` or the time limit.
     pub idle_restarts: usize,
+    /// Record-to-record walk of a stalled search: once the moves have widened and still no
+    /// kick shortens the tour, a kick that leaves it at most this many mean edge lengths (of
+    /// the best tour) longer than the best is kept with probability 1/2, so that the search can
+    /// cross the ridge around the basin it settled in (the best tour stays saved). 0 keeps
+    /// only kicks that do not lengthen the tour.
+    pub walk_deviation: f64,
     /// Stop after this many kicks in all; set it (with a generous time limit) for results
     /// that do not depend on the speed of the machine.
     pub max_kicks: Option<usize>,
@@ -115,6 +121,7 @@ impl Default for LocalSearchSettings {
             max_stall_kicks: 1_000,
             stall_kicks_per_goal: 10,
             idle_restarts: 3,
+            walk_deviation: 1.0,
             max_kicks: None,
             neighbours: 10,
             seed: 0,
@@ -133,8 +140,18 @@ impl LocalSearchSettings {
     ///
     /// # Errors
     /// [`PlanError::InvalidParameter`] for a time limit that is not a positive finite number
-    /// of milliseconds, or a candidate list size outside 1..=1000.
+    /// of milliseconds, a candidate list size outside 1..=1000, or a walk deviation that is
+    /// not a finite number of at least 0.
     pub fn validate(&self) -> Result<()> {
+        if !(self.walk_deviation.is_finite() && self.walk_deviation >= 0.0) {
+            return Err(PlanError::InvalidParameter {
+                name: "walk_deviation",
+                message: format!(
+                    "{:?} (must be a finite number of mean edge lengths, at least 0)",
+                    self.walk_deviation
+                ),
+            });
+        }
         if !(self.time_limit_ms.is_finite() && self.time_limit_ms > 0.0) {
             return Err(PlanError::InvalidParameter {
                 name: "time_limit_ms",

@@ -41,6 +41,8 @@ pub(super) struct Search<M: Metric, T: CyclicTour> {
     /// Candidates the first levels of a Lin-Kernighan move try: [`NARROW`] until the search
     /// stalls, then [`WIDE`].
     pub(super) breadth: &'static [usize],
+    /// Kicks kept although they lengthened the tour (the record-to-record walk).
+    pub(super) walked: usize,
 }
 
 impl<M: Metric, T: CyclicTour> Search<M, T> {
@@ -85,6 +87,7 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
             halted: false,
             first_restart: None,
             breadth: &NARROW,
+            walked: 0,
         }
     }
 
@@ -166,6 +169,8 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
         // limit (always finite) or `max_kicks` ends it.
         let restarts = self.n >= RESTART_FROM;
         let widen_after = ((WIDEN_AFTER_PER_GOAL * self.n as f64) as usize).min(MAX_WIDEN_AFTER);
+        // of the best tour's length: `walk_deviation` mean edges
+        let deviation = settings.walk_deviation / self.n as f64;
         // restarts since the best tour last got shorter
         let (mut kicks, mut stall, mut idle_restarts) = (0usize, 0usize, 0usize);
         while settings.max_kicks.is_none_or(|m| kicks < m) {
@@ -196,8 +201,13 @@ impl<M: Metric, T: CyclicTour> Search<M, T> {
             }
             kicks += 1;
             let delta = self.kick(&mut rng) - self.local_search(stop);
-            if delta <= tol {
-                // Not longer: keep it, also on a plateau, so the walk can cross it.
+            let walk = delta > tol
+                && stall >= widen_after
+                && current + delta <= best + deviation * best
+                && rng.random_bool(WALK_KEEP);
+            self.walked += usize::from(walk);
+            if delta <= tol || walk {
+                // Not longer (or walked): keep it, also on a plateau, so the walk can cross it.
                 current += delta;
                 self.journal.clear();
                 if current < best - tol {
@@ -328,8 +338,15 @@ pub(super) const NARROW: [usize; 2] = [3, 2];
 /// (1000 points with 3 s: 0.055% above LKH-3, against 0.065% narrow throughout).
 pub(super) const WIDE: [usize; 3] = [5, 3, 2];
 
-/// Kicks in a row without improvement, per goal, after which the moves widen (see
-/// [`MAX_WIDEN_AFTER`]).
+/// Chance that a stalled search keeps a kick that lengthened the tour within
+/// [`LocalSearchSettings::walk_deviation`] of the best (record-to-record travel, Dueck 1993).
+/// Measured on 10 sets of 1000 random points with 1 s and 6 seeds each: 0.068% above LKH-3
+/// against 0.091% without the walk; keeping every such kick, or walking from the first kick
+/// rather than once stalled, left clustered goal sets longer (median 0.03-0.07% against 0.02%).
+const WALK_KEEP: f64 = 0.5;
+
+/// Kicks in a row without improvement, per goal, after which the moves widen and the walk
+/// starts (see [`MAX_WIDEN_AFTER`]).
 const WIDEN_AFTER_PER_GOAL: f64 = 0.3;
 
 /// At most this many kicks in a row without improvement before the moves widen: at 2000 and

@@ -158,6 +158,8 @@ fn bad_inputs_are_refused() {
         LocalSearchSettings { time_limit_ms: 0.0, ..LocalSearchSettings::default() },
         LocalSearchSettings { time_limit_ms: f64::NAN, ..LocalSearchSettings::default() },
         LocalSearchSettings { neighbours: 0, ..LocalSearchSettings::default() },
+        LocalSearchSettings { walk_deviation: -0.5, ..LocalSearchSettings::default() },
+        LocalSearchSettings { walk_deviation: f64::INFINITY, ..LocalSearchSettings::default() },
     ] {
         assert!(matches!(ls(&d, n, &bad), Err(PlanError::InvalidParameter { .. })), "{bad:?}");
     }
@@ -396,6 +398,34 @@ fn a_stalled_search_widens_its_moves_and_ends_at_their_local_optimum() {
     }
     let gain = search.local_search(&Termination::never());
     assert!(gain <= 1e-9 * before, "gain {gain} from the walk's tour");
+}
+
+#[test]
+fn a_stalled_search_walks_within_its_deviation_and_returns_the_best_tour() {
+    let (n, deviation) = (300, 1.0);
+    let (mut with_walk, mut without) = (0.0, 0.0);
+    for seed in 0..6 {
+        let mut rng = ChaCha8Rng::seed_from_u64(40 + seed);
+        let dm = DistanceMatrix::new(euclidean(&random_points(n, &mut rng)), n).unwrap();
+        let run = |walk_deviation: f64| {
+            let s = LocalSearchSettings { walk_deviation, ..settings(3000, seed) };
+            let mut search: Search<_, ArrayTour> = Search::new(&dm, dm.neighbour_lists(10), 10, (0..n).collect());
+            search.run(&s, &Termination::never());
+            search
+        };
+        let walked = run(deviation);
+        assert!(walked.walked > 0, "3000 kicks on 300 goals never walked");
+        let best = tour_length(&walked.best, |a, b| dm.get(a, b));
+        // the walk's tour is at most the deviation (mean edges of the best) longer than the
+        // best, plus the plateau tolerance of each kick
+        assert!(walked.length() <= best * (1.0 + deviation / n as f64) + 1e-6, "seed {seed}");
+        assert!(best <= walked.length() + 1e-9, "seed {seed}: the best tour is not the shortest seen");
+        let strict = run(0.0);
+        assert_eq!(strict.walked, 0);
+        with_walk += best;
+        without += tour_length(&strict.best, |a, b| dm.get(a, b));
+    }
+    assert!(with_walk <= without, "with the walk {with_walk}, without {without}");
 }
 
 #[test]
