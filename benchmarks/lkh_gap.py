@@ -1,10 +1,11 @@
 """`order best` against LKH-3 (elkai, runs=1) on uniform random points, in one process: the
 gap of our tour to elkai's and both times, per point count and time budget.
 
-    python benchmarks/lkh_gap.py [--sizes 200,1000,2000] [--budgets 1,5,10] [--seeds 3] [--out FILE]
+    python benchmarks/lkh_gap.py [--sizes 200,1000,2000] [--budgets 1,5,10] [--seeds 3] [--runs 1] [--out FILE]
 
-Rows per point set and budget, then a summary per size and budget: mean and worst gap, mean
-time, and time as a fraction of elkai's.
+Rows per point set, budget and run (`--runs` seeds of our search on each point set: one run
+per set moves the mean by 0.02% at 1000 points), then a summary per size and budget: mean and
+worst gap, mean time, and time as a fraction of elkai's.
 
 elkai needs integer distances: both tours are measured on the same matrix of Euclidean
 distances x 1000 rounded, over points in a 1000 x 1000 square. Our time is the whole
@@ -24,6 +25,10 @@ from pathlib import Path
 import numpy as np
 
 import multigoal
+
+
+#: Our seeds on one point set: the set's seed, then this far apart.
+RUN_SEED_STEP = 100
 
 
 def make_points(n: int, seed: int, layout: str) -> np.ndarray:
@@ -51,6 +56,7 @@ def main() -> int:
     parser.add_argument("--sizes", default="200,1000,2000,5000", help="point counts, comma-separated")
     parser.add_argument("--budgets", default="1,10", help="time budgets of order best, seconds")
     parser.add_argument("--seeds", type=int, default=3, help="point sets per size")
+    parser.add_argument("--runs", type=int, default=1, help="runs of our search per point set and budget (seeds)")
     parser.add_argument("--layout", choices=["uniform", "clustered"], default="uniform",
                         help="uniform points, or Gaussian clusters (15, sigma 20) as goal sets in rooms often are")
     parser.add_argument("--out", type=Path, help="also write the summary (and rows) as a Markdown section")
@@ -60,8 +66,8 @@ def main() -> int:
     except ImportError:
         elkai = None
         print("elkai not installed: our lengths and times only")
-    lines = ["| n | seed | budget s | best length | best s | elkai length | elkai s | gap to elkai | time / elkai |",
-             "|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| n | point set | budget s | run seed | best length | best s | elkai length | elkai s | gap to elkai "
+             "| time / elkai |", "|---|---|---|---|---|---|---|---|---|---|"]
     print("\n".join(lines))
     rows: list[tuple[int, float, float, float, float]] = []
     for n in (int(v) for v in args.sizes.split(",")):
@@ -74,15 +80,16 @@ def main() -> int:
                 ref = tour_length(d, list(elkai.DistanceMatrix(d.tolist()).solve_tsp(runs=1))[:n])
                 ref_s = time.perf_counter() - t
             for budget in (float(v) for v in args.budgets.split(",")):
-                t = time.perf_counter()
-                tour = multigoal.order_goals(points, order="best", seed=seed, best_time_limit_ms=budget * 1000)
-                ours_s = time.perf_counter() - t
-                ours = tour_length(d, list(tour))
-                gap = 100 * (ours / ref - 1) if math.isfinite(ref) else math.nan
-                rows.append((n, budget, gap, ours_s, ref_s))
-                lines.append(f"| {n} | {seed} | {budget:g} | {ours} | {ours_s:.2f} | {ref} | {ref_s:.2f} | "
-                             f"{gap:.3f}% | {ours_s / ref_s:.3f} |")
-                print(lines[-1], flush=True)
+                for run_seed in range(seed, seed + RUN_SEED_STEP * args.runs, RUN_SEED_STEP):
+                    t = time.perf_counter()
+                    tour = multigoal.order_goals(points, order="best", seed=run_seed, best_time_limit_ms=budget * 1000)
+                    ours_s = time.perf_counter() - t
+                    ours = tour_length(d, list(tour))
+                    gap = 100 * (ours / ref - 1) if math.isfinite(ref) else math.nan
+                    rows.append((n, budget, gap, ours_s, ref_s))
+                    lines.append(f"| {n} | {seed} | {budget:g} | {run_seed} | {ours} | {ours_s:.2f} | {ref} | "
+                                 f"{ref_s:.2f} | {gap:.3f}% | {ours_s / ref_s:.3f} |")
+                    print(lines[-1], flush=True)
     summary = summarise(rows)
     print("\n" + "\n".join(summary))
     if args.out is not None:
@@ -94,7 +101,7 @@ def write_section(args: argparse.Namespace, summary: list[str], lines: list[str]
     """The summary and the rows as a section of the benchmark results; appended to `args.out`
     when it already holds rows of other sizes (a second invocation with other sizes)."""
     command = (f"`python benchmarks/lkh_gap.py --sizes {args.sizes} --budgets {args.budgets} "
-               f"--seeds {args.seeds} --layout {args.layout} --out {args.out}`")
+               f"--seeds {args.seeds} --runs {args.runs} --layout {args.layout} --out {args.out}`")
     text = "\n".join([f"{args.layout.capitalize()} points. Command: {command}, {datetime.date.today().isoformat()}.",
                       "", *summary, "",
                       "<details><summary>every run</summary>", "", *lines, "", "</details>", ""])
@@ -114,7 +121,7 @@ takes minutes at 5000 points).
 
 def summarise(rows: list[tuple[int, float, float, float, float]]) -> list[str]:
     """Mean and worst gap, mean times, per size and budget, as Markdown table lines."""
-    out = ["| n | budget s | point sets | mean gap | worst gap | best s | elkai s | time / elkai |",
+    out = ["| n | budget s | runs | mean gap | worst gap | best s | elkai s | time / elkai |",
            "|---|---|---|---|---|---|---|---|"]
     for key in sorted({(n, b) for n, b, *_ in rows}):
         cell = [r for r in rows if (r[0], r[1]) == key]

@@ -9,6 +9,7 @@ after ``python benchmarks/lkh_gap.py --out benchmarks/results/lkh_gap.md``.
 
 from __future__ import annotations
 
+import argparse
 import datetime
 import os
 import platform
@@ -71,14 +72,20 @@ def write_results() -> None:
 
 
 def main() -> int:
-    if "--results-only" in sys.argv[1:]:
+    # argparse, so that --help (or a misspelt option) does not start an hour of benchmarks
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    which = parser.add_mutually_exclusive_group()
+    which.add_argument("--suites", action="store_true", help="only the suites of `multigoal bench`")
+    which.add_argument("--results-only", action="store_true", help="only rewrite RESULTS.md from results/")
+    args = parser.parse_args()
+    if args.results_only:
         write_results()
         return 0
     status = run_suites()
-    if "--suites" not in sys.argv[1:]:
-        for script, *args in SCRIPTS:
-            print(f"\n## {script} {' '.join(args)}\n", flush=True)
-            status |= subprocess.call([sys.executable, str(HERE / script), *args], cwd=HERE.parent)
+    if not args.suites:
+        for script, *script_args in SCRIPTS:
+            print(f"\n## {script} {' '.join(script_args)}\n", flush=True)
+            status |= subprocess.call([sys.executable, str(HERE / script), *script_args], cwd=HERE.parent)
     return status
 
 

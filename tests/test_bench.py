@@ -7,6 +7,7 @@ import csv
 import dataclasses
 import shutil
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -133,3 +134,14 @@ def test_local_pool_matches_sequential() -> None:
     local = bench.run_suite("table1", params, scheduler="local")
     none = bench.run_suite("table1", params, scheduler="none")
     assert [r["seed"] for r in local] == [r["seed"] for r in none]
+
+
+@pytest.mark.parametrize("script", ["run_all.py", "lkh_gap.py"])
+def test_benchmark_scripts_answer_help_and_refuse_unknown_options(script):
+    # run_all.py once ignored its unknown arguments, so that --help started every suite
+    path = ROOT / "benchmarks" / script
+    shown = subprocess.run([sys.executable, str(path), "--help"], capture_output=True, text=True, timeout=60)
+    assert shown.returncode == 0 and shown.stdout.startswith("usage:")
+    refused = subprocess.run([sys.executable, str(path), "--no-such-option"], capture_output=True, text=True,
+                             timeout=60)
+    assert refused.returncode == 2 and "unrecognized arguments: --no-such-option" in refused.stderr

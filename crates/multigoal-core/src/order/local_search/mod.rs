@@ -18,7 +18,10 @@
 //! 4. Iterated local search: a random segment-swap kick (the double bridge, which no sequence
 //!    of improving 2-opt moves undoes) on a stretch of the tour, local search from the six
 //!    goals it touched, and the result is kept when it is not longer, else undone from the
-//!    journal of its reversals. After [`LocalSearchSettings::stall_limit`] kicks in a row
+//!    journal of its reversals; once the search has stalled with its wide moves, a kick that
+//!    leaves the tour at most [`LocalSearchSettings::walk_deviation`] mean edges above the best
+//!    is kept with probability 1/2 (record-to-record travel), so that the walk crosses the
+//!    ridges of its basin. After [`LocalSearchSettings::stall_limit`] kicks in a row
 //!    without improvement the search restarts from a perturbed tour (the best one kept): below
 //!    500 goals it stops after [`LocalSearchSettings::idle_restarts`] restarts in a row that
 //!    found nothing shorter, from 500 goals it goes on (so that a larger budget keeps buying
