@@ -154,7 +154,7 @@ fn node_name(m: usize, i: usize) -> String {
 ///
 /// # Errors
 /// [`PlanError::InvalidParameter`] (`distances`) naming the first offending entry.
-pub fn check_symmetric(d: &[f64], m: usize, n: usize) -> Result<bool> {
+fn check_symmetric(d: &[f64], m: usize, n: usize) -> Result<bool> {
     let size = check_size(d, m, n)?;
     let scan = scan_pairs(d, size);
     if !scan.valid {
@@ -197,36 +197,27 @@ fn scan_pairs(d: &[f64], size: usize) -> PairScan {
         scan.valid &= ok(v);
         scan.largest = scan.largest.max(v);
     }
-    for bi in (0..size).step_by(TILE) {
-        for bj in (bi..size).step_by(TILE) {
-            for i in bi..(bi + TILE).min(size) {
-                for j in (bj.max(i + 1))..(bj + TILE).min(size) {
-                    let (a, b) = (d[i * size + j], d[j * size + i]);
-                    scan.valid &= ok(a) & ok(b);
-                    scan.largest = scan.largest.max(a.max(b));
-                    scan.asymmetry = scan.asymmetry.max((a - b).abs());
-                }
-            }
-        }
+    for (i, j) in tiled_pairs(size) {
+        let (a, b) = (d[i * size + j], d[j * size + i]);
+        scan.valid &= ok(a) & ok(b);
+        scan.largest = scan.largest.max(a.max(b));
+        scan.asymmetry = scan.asymmetry.max((a - b).abs());
     }
     scan
+}
+
+/// Every pair `(i, j)`, `i < j`, of a `size` x `size` matrix, tile by tile (see [`TILE`]).
+fn tiled_pairs(size: usize) -> impl Iterator<Item = (usize, usize)> {
+    let tiles = (0..size).step_by(TILE).flat_map(move |bi| (bi..size).step_by(TILE).map(move |bj| (bi, bj)));
+    tiles.flat_map(move |(bi, bj)| {
+        (bi..(bi + TILE).min(size)).flat_map(move |i| ((bj.max(i + 1))..(bj + TILE).min(size)).map(move |j| (i, j)))
+    })
 }
 
 /// A pair `(i, j)`, `i < j`, whose two distances in the `size` x `size` row-major `d` differ by
 /// more than `tolerance` (0.0: any difference), if there is one.
 pub(crate) fn first_asymmetry(d: &[f64], size: usize, tolerance: f64) -> Option<(usize, usize)> {
-    for bi in (0..size).step_by(TILE) {
-        for bj in (bi..size).step_by(TILE) {
-            for i in bi..(bi + TILE).min(size) {
-                for j in (bj.max(i + 1))..(bj + TILE).min(size) {
-                    if (d[i * size + j] - d[j * size + i]).abs() > tolerance {
-                        return Some((i, j));
-                    }
-                }
-            }
-        }
-    }
-    None
+    tiled_pairs(size).find(|&(i, j)| (d[i * size + j] - d[j * size + i]).abs() > tolerance)
 }
 
 /// The side `m + n` of a matrix over `m` starts and `n` goals, if `d` has its square entries.

@@ -64,11 +64,7 @@ pub fn order_matrix(d: &[f64], n: usize, settings: &TourSettings, stop: &Termina
             check_limit(n, settings.exact_order_limit)?;
             held_karp(&DistanceMatrix::new(d.to_vec(), n)?, settings.exact_order_limit, stop)
         }
-        Order::Best => {
-            let ls = LocalSearchSettings { seed: settings.seed, ..settings.local_search };
-            ls.validate()?;
-            improve_tour(&DistanceMatrix::new(d.to_vec(), n)?, &ls, stop)
-        }
+        Order::Best => improve_tour(&DistanceMatrix::new(d.to_vec(), n)?, &best_settings(settings)?, stop),
     }
 }
 
@@ -88,8 +84,7 @@ pub fn order_symmetric_matrix(
 ) -> Result<Vec<usize>> {
     match settings.order {
         Order::Best => {
-            let ls = LocalSearchSettings { seed: settings.seed, ..settings.local_search };
-            ls.validate()?;
+            let ls = best_settings(settings)?;
             let stop = stop.at_most_ms(ls.time_limit_ms);
             improve_tour(&DistanceMatrix::with_starts(d, 0, n)?, &ls, &stop)
         }
@@ -99,6 +94,13 @@ pub fn order_symmetric_matrix(
         }
         _ => order_matrix(DistanceMatrix::with_starts(d, 0, n)?.as_slice(), n, settings, stop),
     }
+}
+
+/// The local search settings of `order best` under `settings` (their seed), checked.
+fn best_settings(settings: &TourSettings) -> Result<LocalSearchSettings> {
+    let ls = LocalSearchSettings { seed: settings.seed, ..settings.local_search };
+    ls.validate()?;
+    Ok(ls)
 }
 
 /// The closed tour from point 0 over arbitrary points on straight-line distances.
@@ -118,8 +120,7 @@ pub fn order_points(points: &[Point], settings: &TourSettings, stop: &Terminatio
             message: format!("point {p} is ({}, {}): coordinates must be finite", points[p].x, points[p].y),
         });
     }
-    let ls = LocalSearchSettings { seed: settings.seed, ..settings.local_search };
-    improve_tour_points(points, &ls, stop)
+    improve_tour_points(points, &best_settings(settings)?, stop)
 }
 
 /// Length of the closed tour `order` under the distance `dist`.
