@@ -1,6 +1,8 @@
 //! `plan_tour`, `plan_fleet`, `order_tour`, `order_matrix`: problems built (and checked) by the
 //! core, run under a time limit and Ctrl-C; plans become plain dicts with numpy paths.
 
+use std::borrow::Cow;
+
 use multigoal_core::options::{Enhance, Order, Planner};
 use multigoal_core::order::{order_points, order_symmetric_matrix};
 use multigoal_core::pipeline::fleet::plan_fleet_tours;
@@ -102,7 +104,8 @@ pub fn order_matrix(
 ) -> PyResult<Vec<usize>> {
     let view = distances.as_array();
     let n = view.nrows();
-    let d: Vec<f64> = view.as_slice().map_or_else(|| view.iter().copied().collect(), <[f64]>::to_vec);
+    // borrowed where numpy's buffer is contiguous: the core copies it inside the time budget
+    let d: Cow<'_, [f64]> = view.as_slice().map_or_else(|| Cow::Owned(view.iter().copied().collect()), Cow::Borrowed);
     let parsed = tour_settings(py, settings)?;
     run_stoppable(py, parsed.time_limit, move |stop| {
         parsed.validate()?;

@@ -10,6 +10,8 @@ pub mod matrix;
 pub mod moves;
 pub mod nearest;
 
+use std::borrow::Cow;
+
 use crate::cell::{Cell, Point};
 use crate::error::Result;
 use crate::map::collision::CollisionModel;
@@ -68,16 +70,17 @@ pub fn order_matrix(d: &[f64], n: usize, settings: &TourSettings, stop: &Termina
     }
 }
 
-/// [`order_matrix`] over a matrix it takes, which must also be symmetric (up to a relative
-/// 1e-9): checked once and not copied, where [`order_matrix`] copies its slice. The time
-/// budget of `best` (`settings.local_search.time_limit_ms`) counts from the call, so that the
-/// check of the n x n entries (0.2 s at 5000 goals) is part of it.
+/// [`order_matrix`] over a matrix that must also be symmetric (up to a relative 1e-9): checked
+/// once, and not copied when it is given owned, where [`order_matrix`] copies its slice. The
+/// time budget of `best` (`settings.local_search.time_limit_ms`) counts from the call, so that
+/// the copy of a borrowed matrix and the check of the n x n entries (together 0.3 s at 5000
+/// goals) are part of it.
 ///
 /// # Errors
 /// Invalid settings, more goals than `exact` accepts, or a matrix that is not n x n, finite,
 /// non-negative and symmetric (the message names the first offending entry).
 pub fn order_symmetric_matrix(
-    d: Vec<f64>,
+    d: Cow<'_, [f64]>,
     n: usize,
     settings: &TourSettings,
     stop: &Termination,
@@ -86,13 +89,13 @@ pub fn order_symmetric_matrix(
         Order::Best => {
             let ls = best_settings(settings)?;
             let stop = stop.at_most_ms(ls.time_limit_ms);
-            improve_tour(&DistanceMatrix::with_starts(d, 0, n)?, &ls, &stop)
+            improve_tour(&DistanceMatrix::with_starts(d.into_owned(), 0, n)?, &ls, &stop)
         }
         Order::Exact => {
             check_limit(n, settings.exact_order_limit)?;
-            held_karp(&DistanceMatrix::with_starts(d, 0, n)?, settings.exact_order_limit, stop)
+            held_karp(&DistanceMatrix::with_starts(d.into_owned(), 0, n)?, settings.exact_order_limit, stop)
         }
-        _ => order_matrix(DistanceMatrix::with_starts(d, 0, n)?.as_slice(), n, settings, stop),
+        _ => order_matrix(DistanceMatrix::with_starts(d.into_owned(), 0, n)?.as_slice(), n, settings, stop),
     }
 }
 
@@ -184,7 +187,7 @@ mod tests {
         let d = points_matrix(n);
         for &order in Order::ALL {
             let s = settings(order);
-            let owned = order_symmetric_matrix(d.clone(), n, &s, &Termination::never()).unwrap();
+            let owned = order_symmetric_matrix(Cow::Owned(d.clone()), n, &s, &Termination::never()).unwrap();
             assert_eq!(owned, order_matrix(&d, n, &s, &Termination::never()).unwrap(), "{order:?}");
         }
     }
@@ -195,7 +198,7 @@ mod tests {
         let mut d = points_matrix(n);
         d[4 * n + 2] += 1.0;
         for &order in Order::ALL {
-            match order_symmetric_matrix(d.clone(), n, &settings(order), &Termination::never()) {
+            match order_symmetric_matrix(Cow::Borrowed(&d), n, &settings(order), &Termination::never()) {
                 Err(PlanError::InvalidParameter { name, message }) => {
                     assert_eq!(name, "distances");
                     assert!(message.contains("from goal 2 to goal 4"), "{message}");
