@@ -10,7 +10,8 @@ worst gap, mean time, and time as a fraction of elkai's.
 elkai needs integer distances: both tours are measured on the same matrix of Euclidean
 distances x 1000 rounded, over points in a 1000 x 1000 square. Our time is the whole
 `order_goals` call (its `best_time_limit_ms` is the budget); a budget that is overrun shows as
-time above it. elkai (`pip install elkai`, in benchmarks/requirements.txt) is optional: without
+time above it; its CPU time is that of the process during the call (our two searches run on
+two threads at once, elkai on one, so its CPU time is its time). elkai (`pip install elkai`, in benchmarks/requirements.txt) is optional: without
 it only our lengths and times are printed. It takes minutes at 5000 points.
 """
 
@@ -66,10 +67,10 @@ def main() -> int:
     except ImportError:
         elkai = None
         print("elkai not installed: our lengths and times only")
-    lines = ["| n | point set | budget s | run seed | best length | best s | elkai length | elkai s | gap to elkai "
-             "| time / elkai |", "|---|---|---|---|---|---|---|---|---|---|"]
+    lines = ["| n | point set | budget s | run seed | best length | best s | best CPU s | elkai length | elkai s "
+             "| gap to elkai | time / elkai |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     print("\n".join(lines))
-    rows: list[tuple[int, float, float, float, float]] = []
+    rows: list[tuple[int, float, float, float, float, float]] = []
     for n in (int(v) for v in args.sizes.split(",")):
         for seed in range(args.seeds):
             points = make_points(n, seed, args.layout)
@@ -81,13 +82,13 @@ def main() -> int:
                 ref_s = time.perf_counter() - t
             for budget in (float(v) for v in args.budgets.split(",")):
                 for run_seed in range(seed, seed + RUN_SEED_STEP * args.runs, RUN_SEED_STEP):
-                    t = time.perf_counter()
+                    t, cpu = time.perf_counter(), time.process_time()
                     tour = multigoal.order_goals(points, order="best", seed=run_seed, best_time_limit_ms=budget * 1000)
-                    ours_s = time.perf_counter() - t
+                    ours_s, ours_cpu = time.perf_counter() - t, time.process_time() - cpu
                     ours = tour_length(d, list(tour))
                     gap = 100 * (ours / ref - 1) if math.isfinite(ref) else math.nan
-                    rows.append((n, budget, gap, ours_s, ref_s))
-                    lines.append(f"| {n} | {seed} | {budget:g} | {run_seed} | {ours} | {ours_s:.2f} | {ref} | "
+                    rows.append((n, budget, gap, ours_s, ref_s, ours_cpu))
+                    lines.append(f"| {n} | {seed} | {budget:g} | {run_seed} | {ours} | {ours_s:.2f} | {ours_cpu:.2f} | {ref} | "
                                  f"{ref_s:.2f} | {gap:.3f}% | {ours_s / ref_s:.3f} |")
                     print(lines[-1], flush=True)
     summary = summarise(rows)
@@ -119,16 +120,16 @@ takes minutes at 5000 points).
 """
 
 
-def summarise(rows: list[tuple[int, float, float, float, float]]) -> list[str]:
+def summarise(rows: list[tuple[int, float, float, float, float, float]]) -> list[str]:
     """Mean and worst gap, mean times, per size and budget, as Markdown table lines."""
-    out = ["| n | budget s | runs | mean gap | worst gap | best s | elkai s | time / elkai |",
-           "|---|---|---|---|---|---|---|---|"]
+    out = ["| n | budget s | runs | mean gap | worst gap | best s | best CPU s | elkai s | time / elkai |",
+           "|---|---|---|---|---|---|---|---|---|"]
     for key in sorted({(n, b) for n, b, *_ in rows}):
         cell = [r for r in rows if (r[0], r[1]) == key]
         gaps = [r[2] for r in cell]
-        ours, ref = (sum(r[k] for r in cell) / len(cell) for k in (3, 4))
+        ours, ref, cpu = (sum(r[k] for r in cell) / len(cell) for k in (3, 4, 5))
         out.append(f"| {key[0]} | {key[1]:g} | {len(cell)} | {sum(gaps) / len(gaps):.3f}% | {max(gaps):.3f}% | "
-                   f"{ours:.2f} | {ref:.1f} | {ours / ref:.3f} |")
+                   f"{ours:.2f} | {cpu:.2f} | {ref:.1f} | {ours / ref:.3f} |")
     return out
 
 

@@ -79,6 +79,9 @@ impl GaSettings {
     }
 }
 
+/// Most independent searches of one ordering ([`LocalSearchSettings::runs`]).
+pub const MAX_RUNS: usize = 64;
+
 /// Parameters of [`improve_tour`](crate::order::local_search::improve_tour).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LocalSearchSettings {
@@ -107,6 +110,12 @@ pub struct LocalSearchSettings {
     pub max_kicks: Option<usize>,
     /// Candidate list size: moves are only tried towards this many nearest goals.
     pub neighbours: usize,
+    /// Independent searches from the same construction, each with its own kicks (the first
+    /// with `seed`), run on the threads of the pool at once and each with the whole budget;
+    /// the shortest tour is kept. With one thread they run one after the other and the later
+    /// ones find the budget spent, so the answer is that of the first. `max_kicks` counts per
+    /// search.
+    pub runs: usize,
     /// Seed of the kicks.
     pub seed: u64,
 }
@@ -124,6 +133,7 @@ impl Default for LocalSearchSettings {
             walk_deviation: 1.0,
             max_kicks: None,
             neighbours: 10,
+            runs: 2,
             seed: 0,
         }
     }
@@ -140,8 +150,8 @@ impl LocalSearchSettings {
     ///
     /// # Errors
     /// [`PlanError::InvalidParameter`] for a time limit that is not a positive finite number
-    /// of milliseconds, a candidate list size outside 1..=1000, or a walk deviation that is
-    /// not a finite number of at least 0.
+    /// of milliseconds, a candidate list size outside 1..=1000, runs outside 1..=64, or a walk
+    /// deviation that is not a finite number of at least 0.
     pub fn validate(&self) -> Result<()> {
         if !(self.walk_deviation.is_finite() && self.walk_deviation >= 0.0) {
             return Err(PlanError::InvalidParameter {
@@ -162,6 +172,12 @@ impl LocalSearchSettings {
             return Err(PlanError::InvalidParameter {
                 name: "neighbours",
                 message: format!("{} (must be 1 to 1000)", self.neighbours),
+            });
+        }
+        if self.runs == 0 || self.runs > MAX_RUNS {
+            return Err(PlanError::InvalidParameter {
+                name: "runs",
+                message: format!("{} (must be 1 to {MAX_RUNS})", self.runs),
             });
         }
         Ok(())

@@ -107,6 +107,8 @@ impl Default for AllocateSettings {
                 stall_kicks_per_goal: 0,
                 idle_restarts: 0,
                 max_kicks: Some(5000),
+                // light and repeated every round: a second run would double the work for little
+                runs: 1,
                 ..LocalSearchSettings::default()
             },
         }

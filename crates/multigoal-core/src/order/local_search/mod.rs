@@ -34,6 +34,8 @@
 //! time is only read to stop: with `max_kicks` set and a time limit that does not bind, the
 //! result depends on the seed alone.
 
+use rayon::prelude::*;
+
 use crate::cell::Point;
 use crate::error::Result;
 use crate::order::held_karp::held_karp;
@@ -139,7 +141,7 @@ pub fn improve_tour(d: &DistanceMatrix, settings: &LocalSearchSettings, stop: &T
     let k = settings.neighbours.min(n - 1);
     let neigh = w.neighbour_lists(k);
     let first: Vec<usize> = (0..=n).map(|i| i * k).collect();
-    let tour = search_from_construction(w, neigh, first, None, settings, &stop);
+    let tour = search_from_construction(w, &neigh, &first, None, settings, &stop);
     Ok(orient(tour, d))
 }
 
@@ -168,23 +170,23 @@ pub fn improve_tour_points(points: &[Point], settings: &LocalSearchSettings, sto
         let lists: Vec<usize> = (0..n).flat_map(|i| neigh[first[i]..first[i] + k].iter().copied()).collect();
         (lists, (0..=n).map(|i| i * k).collect())
     });
-    let tour = search_from_construction(&w, neigh, first, nearest_lists, settings, &stop);
+    let tour = search_from_construction(&w, &neigh, &first, nearest_lists, settings, &stop);
     Ok(orient(tour, &w))
 }
 
 /// Construction, then the search; the best tour found. With `second` (candidate lists for a
 /// second greedy start), both starts are searched for a trial share of the budget and the
 /// search goes on from the better one.
-fn search_from_construction<M: Metric>(
+fn search_from_construction<M: Metric + Sync>(
     w: M,
-    neigh: Vec<usize>,
-    first: Vec<usize>,
+    neigh: &[usize],
+    first: &[usize],
     second: Option<(Vec<usize>, Vec<usize>)>,
     settings: &LocalSearchSettings,
     stop: &Termination,
 ) -> Vec<usize> {
     let n = w.size();
-    let mut initial = greedy_edge(&w, &neigh, &first);
+    let mut initial = greedy_edge(&w, neigh, first);
     if n <= NEAREST_CHECK_LIMIT {
         let nearest = nearest_neighbour(n, |a, b| w.dist(a, b));
         if tour_length(&nearest, |a, b| w.dist(a, b)) < tour_length(&initial, |a, b| w.dist(a, b)) {
@@ -195,11 +197,23 @@ fn search_from_construction<M: Metric>(
     if let Some((other, other_first)) = second {
         starts.push(greedy_edge(&w, &other, &other_first));
     }
-    if n >= TWO_LEVEL_FROM {
-        run_from_starts::<M, TwoLevelTour>(w, neigh, first, starts, settings, stop)
-    } else {
-        run_from_starts::<M, ArrayTour>(w, neigh, first, starts, settings, stop)
-    }
+    let run = |k: usize| {
+        // run 0 is the search of `settings.seed`; the others kick elsewhere
+        let seed = settings.seed.wrapping_add((k as u64).wrapping_mul(0xD1B5_4A32_D192_ED03));
+        let own = LocalSearchSettings { seed, ..*settings };
+        let (neigh, first, starts) = (neigh.to_vec(), first.to_vec(), starts.clone());
+        if n >= TWO_LEVEL_FROM {
+            run_from_starts::<&M, TwoLevelTour>(&w, neigh, first, starts, &own, stop)
+        } else {
+            run_from_starts::<&M, ArrayTour>(&w, neigh, first, starts, &own, stop)
+        }
+    };
+    let tours: Vec<Vec<usize>> = (0..settings.runs).into_par_iter().map(run).collect();
+    // the first of equally short tours, so that the answer does not hang on the threads
+    tours
+        .into_iter()
+        .min_by(|a, b| tour_length(a, |x, y| w.dist(x, y)).total_cmp(&tour_length(b, |x, y| w.dist(x, y))))
+        .unwrap_or_default()
 }
 
 /// Kicks per goal each start gets before the search keeps only the better one: a count, not a

@@ -160,6 +160,8 @@ fn bad_inputs_are_refused() {
         LocalSearchSettings { neighbours: 0, ..LocalSearchSettings::default() },
         LocalSearchSettings { walk_deviation: -0.5, ..LocalSearchSettings::default() },
         LocalSearchSettings { walk_deviation: f64::INFINITY, ..LocalSearchSettings::default() },
+        LocalSearchSettings { runs: 0, ..LocalSearchSettings::default() },
+        LocalSearchSettings { runs: crate::settings::MAX_RUNS + 1, ..LocalSearchSettings::default() },
     ] {
         assert!(matches!(ls(&d, n, &bad), Err(PlanError::InvalidParameter { .. })), "{bad:?}");
     }
@@ -457,4 +459,35 @@ fn a_small_stalled_search_restarts_and_ends_no_longer() {
         shorter += usize::from(restarted < once - 1e-9);
     }
     assert!(shorter > 0, "restarts never found a shorter tour");
+}
+
+#[test]
+fn more_runs_keep_the_shortest_tour_and_stay_deterministic() {
+    // Run 0 of several is the single run of the same seed: the shortest of them is never
+    // longer, and on some instance the other runs find a shorter tour. Each run has its own
+    // kicks, so the result depends on the seed, not on which thread ends first.
+    let mut rng = ChaCha8Rng::seed_from_u64(21);
+    let mut shorter = 0;
+    for (k, n) in [30, 120, 300, 600].into_iter().enumerate() {
+        let points: Vec<Point> = random_points(n, &mut rng).into_iter().map(|(x, y)| Point { x, y }).collect();
+        let len = |t: &[usize]| tour_length(t, |a, b| points[a].distance(points[b]));
+        let with = |runs: usize| {
+            let s = LocalSearchSettings { runs, ..settings(150, k as u64) };
+            improve_tour_points(&points, &s, &Termination::never()).unwrap()
+        };
+        let one = with(1);
+        let three = with(3);
+        assert_tour(&three, n);
+        assert_eq!(three, with(3), "n = {n}: the same seed gave another tour");
+        assert!(len(&three) <= len(&one), "n = {n}: {} against {}", len(&three), len(&one));
+        shorter += usize::from(len(&three) < len(&one) - 1e-9);
+        // the matrix search keeps its runs too
+        let d = euclidean(&points.iter().map(|p| (p.x, p.y)).collect::<Vec<_>>());
+        let s = LocalSearchSettings { runs: 3, ..settings(150, k as u64) };
+        assert!(
+            length(&ls(&d, n, &s).unwrap(), &d, n)
+                <= length(&ls(&d, n, &LocalSearchSettings { runs: 1, ..s }).unwrap(), &d, n) + 1e-9
+        );
+    }
+    assert!(shorter > 0, "the other runs never found a shorter tour");
 }
