@@ -114,7 +114,8 @@ pub struct LocalSearchSettings {
     /// with `seed`), run on the threads of the pool at once and each with the whole budget;
     /// the shortest tour is kept. With one thread they run one after the other and the later
     /// ones find the budget spent, so the answer is that of the first. `max_kicks` counts per
-    /// search.
+    /// search. The search on sparse distances (large goal sets on a map), which learns
+    /// distances as it goes, runs once.
     pub runs: usize,
     /// Seed of the kicks.
     pub seed: u64,

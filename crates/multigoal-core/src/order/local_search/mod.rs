@@ -29,6 +29,13 @@
 //!    `max_kicks` kicks, or when the [`Termination`] (with the time limit of the settings on
 //!    top) says to stop.
 //!
+//! 5. [`LocalSearchSettings::runs`] independent searches (2 by default) go from the same
+//!    construction with their own kicks, on the threads of the pool at once, each with the
+//!    whole budget, and the shortest tour is the answer: on two cores, the best of two searches
+//!    of one second is shorter than one search of one second (1000 random points: 0.044% above
+//!    LKH-3 against 0.068%, ten sets with six seeds each), and the first run is the single
+//!    search of the seed, so more runs never give a longer tour.
+//!
 //! The tour is an array with a position index (`array_tour.rs`), or from [`TWO_LEVEL_FROM`]
 //! goals a two-level doubly-linked list whose reversals cost O(sqrt n) (`two_level.rs`). Wall
 //! time is only read to stop: with `max_kicks` set and a time limit that does not bind, the
