@@ -11,7 +11,8 @@ elkai needs integer distances: both tours are measured on the same matrix of Euc
 distances x 1000 rounded, over points in a 1000 x 1000 square. Our time is the whole
 `order_goals` call (its `best_time_limit_ms` is the budget); a budget that is overrun shows as
 time above it; its CPU time is that of the process during the call (our two searches run on
-two threads at once, elkai on one, so its CPU time is its time). elkai (`pip install elkai`, in benchmarks/requirements.txt) is optional: without
+two threads at once, elkai on one, so its CPU time is its time).
+elkai (`pip install elkai`, in benchmarks/requirements.txt) is optional: without
 it only our lengths and times are printed. It takes minutes at 5000 points.
 """
 
@@ -88,8 +89,8 @@ def main() -> int:
                     ours = tour_length(d, list(tour))
                     gap = 100 * (ours / ref - 1) if math.isfinite(ref) else math.nan
                     rows.append((n, budget, gap, ours_s, ref_s, ours_cpu))
-                    lines.append(f"| {n} | {seed} | {budget:g} | {run_seed} | {ours} | {ours_s:.2f} | {ours_cpu:.2f} | {ref} | "
-                                 f"{ref_s:.2f} | {gap:.3f}% | {ours_s / ref_s:.3f} |")
+                    lines.append(f"| {n} | {seed} | {budget:g} | {run_seed} | {ours} | {ours_s:.2f} | {ours_cpu:.2f} "
+                                 f"| {ref} | {ref_s:.2f} | {gap:.3f}% | {ours_s / ref_s:.3f} |")
                     print(lines[-1], flush=True)
     summary = summarise(rows)
     print("\n" + "\n".join(summary))

@@ -181,9 +181,9 @@ pub fn improve_tour_points(points: &[Point], settings: &LocalSearchSettings, sto
     Ok(orient(tour, &w))
 }
 
-/// Construction, then the search; the best tour found. With `second` (candidate lists for a
-/// second greedy start), both starts are searched for a trial share of the budget and the
-/// search goes on from the better one.
+/// Construction, then `settings.runs` searches from it at once; the shortest tour found. With
+/// `second` (candidate lists for a second greedy start), each search tries both starts for a
+/// trial share of the budget and goes on from the better one.
 fn search_from_construction<M: Metric + Sync>(
     w: M,
     neigh: &[usize],
