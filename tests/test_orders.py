@@ -43,6 +43,28 @@ def test_exact_order_limit_is_a_clear_error():
     assert len(multigoal.order_goals(pts, order="exact", exact_limit=16)) == 16
 
 
+def test_more_best_runs_never_give_a_longer_tour_and_bad_counts_are_refused(tmp_path):
+    # Run 0 of several is the single search of the seed; 150 points settle long before the
+    # generous budget, so the comparison does not hang on the machine's speed.
+    pts = np.random.default_rng(8).random((150, 2)) * 1000
+    d = np.hypot(*(pts[:, None, :] - pts[None, :, :]).transpose(2, 0, 1))
+    for solve in (lambda runs: multigoal.order_goals(pts, order="best", seed=4, best_runs=runs,
+                                                     best_time_limit_ms=60_000),
+                  lambda runs: multigoal.solve_tsp(d, seed=4, best_runs=runs, best_time_limit_ms=60_000)):
+        one, three = solve(1), solve(3)
+        assert sorted(three) == list(range(150)) and three[0] == 0
+        assert _closed(d, three) <= _closed(d, one) + 1e-9
+    for bad in (0, 65):
+        with pytest.raises(multigoal.InvalidParameterError, match="best_runs") as info:
+            multigoal.order_goals(pts, order="best", best_runs=bad)
+        assert info.value.name == "best_runs" and info.value.value == bad
+    tsp = tmp_path / "square.tsp"
+    tsp.write_text("NAME: square\nTYPE: TSP\nDIMENSION: 4\nEDGE_WEIGHT_TYPE: EUC_2D\nNODE_COORD_SECTION\n"
+                   "1 0 0\n2 10 0\n3 10 10\n4 0 10\nEOF\n")
+    assert main(["tsp", str(tsp), "--order", "best", "--best-runs", "1"]) == 0
+    assert main(["tsp", str(tsp), "--best-runs", "0"]) == 2
+
+
 @pytest.mark.parametrize("name,optimum", [("eil51", 426), ("berlin52", 7542)])
 def test_best_order_is_near_the_tsplib_optimum(name, optimum):
     inst = load_tsp(DATA / "tsplib" / f"{name}.tsp")

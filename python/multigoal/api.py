@@ -116,7 +116,7 @@ def _instance(cls: type[_T], fields: dict[str, Any]) -> _T:
 
 #: The options a plan file records, in this order (``time_limit`` and fleet options when given).
 _RECORDED = ("order", "planner", "enhance", "clearance", "potential", "potential_weight", "fallback", "seed",
-             "exact_time_limit_ms", "distance", "exact_limit", "best_time_limit_ms", "ga_population",
+             "exact_time_limit_ms", "distance", "exact_limit", "best_time_limit_ms", "best_runs", "ga_population",
              "ga_generations", "ga_stall", "ga_tournament", "ga_elitism", "ga_crossover", "ga_mutation")
 
 
@@ -127,7 +127,7 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
          potential_weight: float = _d("potential_weight"), fallback: Fallback = _d("fallback"),
          ga: dict[str, Any] | None = None, exact_time_limit_ms: float = _d("exact_time_limit_ms"),
          distance: Distance | None = None, exact_limit: int = _d("exact_limit"),
-         best_time_limit_ms: float = _d("best_time_limit_ms"), starts: Any = None,
+         best_time_limit_ms: float = _d("best_time_limit_ms"), best_runs: int = _d("best_runs"), starts: Any = None,
          objective: Objective = _d("objective"), open_tours: bool = _d("open"), fleet: bool | None = None,
          time_limit: float | None = None, fleet_method: FleetMethod = _d("fleet_method"),
          tasks: Any = None, robot_radius_m: float | None = None, goals_frame: GoalsFrame = "cells") -> Plan:
@@ -149,6 +149,8 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
         assigned fleets).
     :param exact_limit: most goals ``order="exact"`` accepts (time and memory grow as 2^n).
     :param best_time_limit_ms: time budget of ``order="best"``.
+    :param best_runs: independent searches of ``order="best"``, run at once on the cores, each
+        with the whole budget; the shortest tour is kept (1: one core).
     :param robots: number of robots; more than one (or ``starts``) plans a fleet.
     :param mode: fleets: ``visit-all`` (every robot visits every goal, the paper) or ``split``
         (the goals are allocated among the robots).
@@ -196,10 +198,10 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
     if (goals_frame == "cells" and robot_radius_m is None and starts is None and tasks is None and ga is None
             and not fleet):
         key = (order, planner, enhance, clearance, seed, robots, mode, robot_radius, potential, potential_weight,
-               fallback, exact_time_limit_ms, distance, exact_limit, best_time_limit_ms, objective, open_tours,
-               time_limit, fleet_method, type(clearance), type(seed), type(robots), type(robot_radius),
+               fallback, exact_time_limit_ms, distance, exact_limit, best_time_limit_ms, best_runs, objective,
+               open_tours, time_limit, fleet_method, type(clearance), type(seed), type(robots), type(robot_radius),
                type(potential_weight), type(exact_time_limit_ms), type(exact_limit), type(best_time_limit_ms),
-               type(open_tours), type(time_limit))
+               type(best_runs), type(open_tours), type(time_limit))
         cached = _lookup(_TOURS, key)
         if cached is not None:
             # options seen before (valid, one robot): only the grid and the goals are new
@@ -226,7 +228,8 @@ def plan(grid: OccupancyGrid | str | PathLike[str], goals: Any, *, order: Order 
     given = _options(ga, order=order, planner=planner, enhance=enhance, clearance=clearance, seed=seed,
                      potential=potential, potential_weight=potential_weight, fallback=fallback,
                      exact_time_limit_ms=exact_time_limit_ms, distance=distance, exact_limit=exact_limit,
-                     best_time_limit_ms=best_time_limit_ms, robot_radius=robot_radius, mode=mode, robots=robots,
+                     best_time_limit_ms=best_time_limit_ms, best_runs=best_runs, robot_radius=robot_radius, mode=mode,
+                     robots=robots,
                      time_limit=time_limit, open=open_tours, objective=objective, fleet_method=fleet_method)
     settings = _with_defaults(given, _RECORDED)
     model = g.model(settings["clearance"])
@@ -487,7 +490,7 @@ def _pair_array(pairs: Any) -> np.ndarray:
 
 def order_goals(points: Any, *, order: Order = "ga", seed: int = _d("seed"), ga: dict[str, Any] | None = None,
                 exact_limit: int = _d("exact_limit"), best_time_limit_ms: float = _d("best_time_limit_ms"),
-                time_limit: float | None = None) -> list[int]:
+                best_runs: int = _d("best_runs"), time_limit: float | None = None) -> list[int]:
     """The visiting order of ``points`` ((n, 2) array-like, any real coordinates) as a closed
     tour from point 0 on straight-line distances (obstacles ignored, as in the paper). With a
     ``time_limit`` (seconds) the best tour found by then is returned.
@@ -499,13 +502,13 @@ def order_goals(points: Any, *, order: Order = "ga", seed: int = _d("seed"), ga:
     if not np.all(np.isfinite(pts)):
         raise InvalidParameterError("points must be finite numbers", name="points", value=None)
     settings = _options(ga, order=order, seed=seed, exact_limit=exact_limit, best_time_limit_ms=best_time_limit_ms,
-                        time_limit=time_limit)
+                        best_runs=best_runs, time_limit=time_limit)
     return list(_core.order_tour(pts, settings))
 
 
 def solve_tsp(distances: Any, *, order: Order = "best", seed: int = _d("seed"), ga: dict[str, Any] | None = None,
               exact_limit: int = _d("exact_limit"), best_time_limit_ms: float = _d("best_time_limit_ms"),
-              time_limit: float | None = None) -> list[int]:
+              best_runs: int = _d("best_runs"), time_limit: float | None = None) -> list[int]:
     """A closed tour from node 0 over a symmetric ``(n, n)`` matrix of non-negative distances
     (``order`` defaults to ``best`` here). With a ``time_limit`` (seconds) the best tour found
     by then is returned.
@@ -520,7 +523,7 @@ def solve_tsp(distances: Any, *, order: Order = "best", seed: int = _d("seed"), 
     # finite, non-negative and symmetric (to a relative 1e-9): checked by the core in one pass,
     # naming the first bad entry (numpy's checks built n x n temporaries: 0.8 s at 5000 nodes)
     settings = _options(ga, order=order, seed=seed, exact_limit=exact_limit, best_time_limit_ms=best_time_limit_ms,
-                        time_limit=time_limit)
+                        best_runs=best_runs, time_limit=time_limit)
     return list(_core.order_matrix(d, settings))
 
 

@@ -1003,7 +1003,7 @@ _METAVARS = {"time_limit": "SECONDS"}
 _PATH_OPTIONS = ("planner", "enhance", "potential", "potential_weight", "fallback", "exact_time_limit_ms",
                  "clearance")
 #: The options of ``tsp``.
-_TSP_OPTIONS = ("seed", "time_limit", "order", "exact_limit", "best_time_limit_ms")
+_TSP_OPTIONS = ("seed", "time_limit", "order", "exact_limit", "best_time_limit_ms", "best_runs")
 #: The options of ``compare`` (each combination sets the others).
 _COMPARE_OPTIONS = ("seed", "clearance", "time_limit")
 

@@ -300,6 +300,10 @@ pub const MAX_EXACT_LIMIT: usize = 25;
 
 /// Longest time budget of any option: one day, in milliseconds.
 pub const MAX_TIME_MS: f64 = 86_400_000.0;
+
+/// Most independent searches of one ordering (`best_runs`, the local search's `runs`).
+pub const MAX_RUNS: usize = 64;
+
 /// Largest clearance, robot radius or potential weight accepted, in cells.
 pub const MAX_DISTANCE: f64 = 1e6;
 /// Most robots of a fleet.
@@ -332,6 +336,7 @@ pub const OPTIONS: &[OptionSpec] = &[
     spec("distance", "distance", "--distance", Kind::Choice(Distance::CHOICES), D::Unset, Group::Order, "what the ordering minimises (default: euclidean for one robot and visit-all, as in the paper; geodesic for split and assigned fleets, whose allocation must see the walls)"),
     spec("exact_limit", "exact_limit", "--exact-limit", Kind::Int { min: 0, max: MAX_EXACT_LIMIT as u64 }, D::Int(DEFAULT_EXACT_LIMIT as u64), Group::Order, "most goals order exact accepts (time and memory grow as 2^n)"),
     spec("best_time_limit_ms", "best_time_limit_ms", "--best-time-ms", float(0.0, true, MAX_TIME_MS), D::Float(1000.0), Group::Order, "time budget of order best, in ms"),
+    spec("best_runs", "best_runs", "--best-runs", Kind::Int { min: 1, max: MAX_RUNS as u64 }, D::Int(2), Group::Order, "independent searches of order best, run at once on the cores, each with the whole budget; the shortest tour is kept (1: one core)"),
     spec("ga_population", "population", "", Kind::Int { min: 2, max: 100_000 }, D::Int(60), Group::Order, "GA: individuals per generation"),
     spec("ga_generations", "generations", "", Kind::Int { min: 0, max: 100_000_000 }, D::Int(0), Group::Order, "GA: most generations (0: max(600, 60 n))"),
     spec("ga_stall", "stall", "", Kind::Int { min: 0, max: 100_000_000 }, D::Int(0), Group::Order, "GA: stop after this many generations without improvement (0: max(150, 12 n))"),

@@ -6,7 +6,7 @@ use crate::options::{
     option, Distance, Enhance, Fallback, FleetMethod, FleetMode, Objective, Order, Planner, PotentialName, Value,
     OPTIONS,
 };
-pub use crate::options::{DEFAULT_EXACT_LIMIT, MAX_EXACT_LIMIT};
+pub use crate::options::{DEFAULT_EXACT_LIMIT, MAX_EXACT_LIMIT, MAX_RUNS};
 
 /// Parameters of the genetic algorithm.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -78,9 +78,6 @@ impl GaSettings {
         Ok(())
     }
 }
-
-/// Most independent searches of one ordering ([`LocalSearchSettings::runs`]).
-pub const MAX_RUNS: usize = 64;
 
 /// Parameters of [`improve_tour`](crate::order::local_search::improve_tour).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -506,6 +503,7 @@ impl TourSettings {
             }
             "exact_time_limit_ms" => self.exact.time_limit_ms = float(&v),
             "best_time_limit_ms" => self.local_search.time_limit_ms = float(&v),
+            "best_runs" => self.local_search.runs = whole(&v) as usize,
             "exact_limit" => self.exact_order_limit = whole(&v) as usize,
             "seed" => self.seed = whole(&v),
             "time_limit" => self.time_limit = Some(float(&v)),

@@ -32,7 +32,7 @@
 //! 5. [`LocalSearchSettings::runs`] independent searches (2 by default) go from the same
 //!    construction with their own kicks, on the threads of the pool at once, each with the
 //!    whole budget, and the shortest tour is the answer: on two cores, the best of two searches
-//!    of one second is shorter than one search of one second (1000 random points: 0.044% above
+//!    of one second is shorter than one search of one second (1000 random points: 0.048% above
 //!    LKH-3 against 0.068%, ten sets with six seeds each), and the first run is the single
 //!    search of the seed, so more runs never give a longer tour.
 //!
