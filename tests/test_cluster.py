@@ -87,6 +87,17 @@ def test_a_killed_worker_loses_no_run(cluster, tmp_path):
     assert {r["runs"] for r in report.summary} == {12}
 
 
+def test_dask_local_workers_share_the_cores_out_among_their_thread_pools(monkeypatch):
+    import os
+
+    from multigoal.runner import run_tasks
+
+    monkeypatch.delenv("RAYON_NUM_THREADS", raising=False)
+    workers = os.cpu_count() or 1
+    seen = dict(run_tasks(os.getenv, ["RAYON_NUM_THREADS"] * 2, scheduler="dask-local", workers=workers))
+    assert set(seen.values()) == {"1"}
+
+
 def test_dask_local(tmp_path):
     (tmp_path / "sweep.yaml").write_text(SWEEP.replace("count: 6", "count: 2").replace("memory_limit: 4096\n", ""))
     sweep = load_sweep(tmp_path / "sweep.yaml")

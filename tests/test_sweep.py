@@ -155,3 +155,20 @@ def test_unknown_scheduler_is_an_input_error(tmp_path):
     from multigoal.cli import main
 
     assert main(["sweep", str(EXAMPLE), "--out", str(tmp_path), "--scheduler", "nope"]) == 2
+
+
+def test_pool_workers_share_the_cores_out_among_their_thread_pools(monkeypatch):
+    # One worker per core: each core's thread pool is one thread, so that the two searches of
+    # order best in one worker do not take the core of the next worker; a caller's value wins.
+    import os
+
+    from multigoal.runner import run_tasks
+
+    monkeypatch.delenv("RAYON_NUM_THREADS", raising=False)
+    cores = os.cpu_count() or 1
+    seen = dict(run_tasks(os.getenv, ["RAYON_NUM_THREADS"] * 2, scheduler="local", workers=cores))
+    assert set(seen.values()) == {"1"}
+    seen = dict(run_tasks(os.getenv, ["RAYON_NUM_THREADS"], scheduler="local", workers=1))
+    assert seen == {0: str(cores)}
+    monkeypatch.setenv("RAYON_NUM_THREADS", "3")
+    assert dict(run_tasks(os.getenv, ["RAYON_NUM_THREADS"], scheduler="local", workers=cores)) == {0: "3"}

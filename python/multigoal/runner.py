@@ -8,6 +8,12 @@ every scheduler but ``none``. Schedulers (:data:`SCHEDULERS`):
 * ``local``: a pool of processes, one per core;
 * ``dask-local``: a Dask ``LocalCluster`` started for the call (one single-threaded worker
   process per core);
+
+In the processes of ``local`` and ``dask-local`` the core's thread pool (``RAYON_NUM_THREADS``)
+gets the cores shared out among the workers, one each with a worker per core: the searches of
+``order best`` (``best_runs``) and the queries of ``find_paths`` would otherwise run on every
+core in every worker at once, and a run with a time budget would get a fraction of a core. A
+``RAYON_NUM_THREADS`` the caller set is kept.
 * ``tcp://HOST:PORT``: a running Dask scheduler (``dask scheduler``) and its workers.
 
 The Dask schedulers need the ``cluster`` extra (``pip install 'multigoal[cluster]'``). On Dask
@@ -83,6 +89,16 @@ def run_tasks(fn: Callable[[Any], Any], tasks: Sequence[Any], *, scheduler: str 
         yield index, result
 
 
+def _worker_threads(workers: int) -> str:
+    """The ``RAYON_NUM_THREADS`` of each of ``workers`` processes on this machine."""
+    return os.environ.get("RAYON_NUM_THREADS") or str(max(1, (os.cpu_count() or 1) // max(1, workers)))
+
+
+def _set_threads(threads: str) -> None:
+    """A pool worker's initializer: before its first run builds the core's thread pool."""
+    os.environ["RAYON_NUM_THREADS"] = threads
+
+
 def _pool_context() -> Any:
     """forkserver where there is one (Linux, macOS): children fork from a clean single-threaded
     server, so a caller's threads cannot leave locks held in them, and start faster than spawn."""
@@ -96,7 +112,8 @@ def _local(fn: Callable[[Any], Any], tasks: Sequence[Any], retries: int, workers
     pending = list(range(len(tasks)))
     attempts = dict.fromkeys(pending, 0)
     while pending:
-        pool = ProcessPoolExecutor(max_workers=min(workers, len(pending)), mp_context=_pool_context())
+        pool = ProcessPoolExecutor(max_workers=min(workers, len(pending)), mp_context=_pool_context(),
+                                   initializer=_set_threads, initargs=(_worker_threads(workers),))
         futures: dict[Future[Any], int] = {pool.submit(fn, tasks[i]): i for i in pending}
         broken: BrokenProcessPool | None = None
         try:
@@ -132,8 +149,9 @@ def _client(scheduler: str, workers: int | None, retries: int) -> Any:
     # the local scheduler's allowed-failures is ours to set (a remote scheduler has its own); its
     # dashboard takes a free port: two sweeps started at once must not race for Dask's 8787
     with dask.config.set({"distributed.scheduler.allowed-failures": retries}):
-        cluster = LocalCluster(n_workers=workers or os.cpu_count() or 1, threads_per_worker=1, processes=True,
-                               dashboard_address="127.0.0.1:0")
+        n = workers or os.cpu_count() or 1
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address="127.0.0.1:0",
+                               env={"RAYON_NUM_THREADS": _worker_threads(n)})
     return Client(cluster)
 
 

@@ -109,8 +109,9 @@ pub struct LocalSearchSettings {
     pub neighbours: usize,
     /// Independent searches from the same construction, each with its own kicks (the first
     /// with `seed`), run on the threads of the pool at once and each with the whole budget;
-    /// the shortest tour is kept. With one thread they run one after the other and the later
-    /// ones find the budget spent, so the answer is that of the first. `max_kicks` counts per
+    /// the shortest tour is kept. With one thread they run one after the other: where the
+    /// budget binds, the later ones find it spent and the answer is that of the first; an
+    /// instance that settles first takes the time of all of them. `max_kicks` counts per
     /// search. The search on sparse distances (large goal sets on a map), which learns
     /// distances as it goes, runs once.
     pub runs: usize,
