@@ -215,12 +215,15 @@ fn search_from_construction<M: Metric + Sync>(
             run_from_starts::<&M, ArrayTour>(&w, neigh, first, starts, &own, stop)
         }
     };
-    let tours: Vec<Vec<usize>> = (0..settings.runs).into_par_iter().map(run).collect();
+    let tours: Vec<(f64, Vec<usize>)> = (0..settings.runs)
+        .into_par_iter()
+        .map(|k| {
+            let tour = run(k);
+            (tour_length(&tour, |x, y| w.dist(x, y)), tour)
+        })
+        .collect();
     // the first of equally short tours, so that the answer does not hang on the threads
-    tours
-        .into_iter()
-        .min_by(|a, b| tour_length(a, |x, y| w.dist(x, y)).total_cmp(&tour_length(b, |x, y| w.dist(x, y))))
-        .unwrap_or_default()
+    tours.into_iter().min_by(|a, b| a.0.total_cmp(&b.0)).map(|(_, tour)| tour).unwrap_or_default()
 }
 
 /// Kicks per goal each start gets before the search keeps only the better one: a count, not a
